@@ -11,7 +11,11 @@ namespace oc {
 // Raw flag values; a flag that was not given leaves the scene file's (or the default) value.
 struct RenderFlags {
   std::string scene, model, fill, eye, target, up, size, backend, light_cache, aov, out, stats;
+  std::string medium, albedo, density;  // the physical medium's flags
   double res = 0, alpha = 0, threshold = 0, fov = 0, max_octree_mb = 0, exposure = 0;
+  double sigma_t = 0, g = 0;
+  long long max_volume_bounces = 0;
+  CLI::Option *o_sigma_t = nullptr, *o_g = nullptr, *o_mvb = nullptr;
   double max_memory_mb = 0, checkpoint = 0;
   CLI::Option *o_mm = nullptr, *o_checkpoint = nullptr;
   long long spp = 0;

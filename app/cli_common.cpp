@@ -67,7 +67,17 @@ void add_render_flags(CLI::App& cmd, RenderFlags& f) {
   cmd.add_option("--backend", f.backend, "cpu | cuda | auto (default auto)");
   cmd.add_option("--light-cache", f.light_cache,
                  "on | off: per-leaf light cache or shadow rays per voxel");
-  cmd.add_option("--aov", f.aov, "beauty | transmittance | count");
+  cmd.add_option("--aov", f.aov, "beauty | transmittance | count | optical-depth");
+  cmd.add_option("--medium", f.medium,
+                 "report | physical: the report's opacity per leaf, or extinction per unit length");
+  f.o_sigma_t = cmd.add_option("--sigma-t", f.sigma_t,
+                               "physical medium: extinction per world unit (default 20)");
+  cmd.add_option("--albedo", f.albedo, "cloud albedo R,G,B (physical: single-scattering albedo)");
+  f.o_g = cmd.add_option("--g", f.g, "physical medium: Henyey-Greenstein anisotropy, -1 < g < 1");
+  f.o_mvb = cmd.add_option("--max-volume-bounces", f.max_volume_bounces,
+                           "physical medium: scattering events per path (default 1024)");
+  cmd.add_option("--density", f.density,
+                 "physical medium: uniform | coverage (sigma_t times each leaf's solid fraction)");
   f.o_exposure =
       cmd.add_option("--exposure", f.exposure, "multiplies radiance before tone mapping");
   cmd.add_option("--stats", f.stats, "write figures as JSON");
@@ -145,6 +155,17 @@ RenderJob make_job(const RenderFlags& f, const std::string& default_scene) {
       throw Error("--light-cache expects on or off, got '" + f.light_cache + "'");
   }
   if (!f.aov.empty()) job.frame.aov = parse_enum(kAovNames, f.aov, "--aov");
+  if (!f.medium.empty()) job.scene.model = parse_enum(kCloudModelNames, f.medium, "--medium");
+  if (f.o_sigma_t && f.o_sigma_t->count()) job.scene.sigma_t = float(f.sigma_t);
+  if (!f.albedo.empty()) job.scene.cloud_albedo = parse_vec3("--albedo", f.albedo);
+  if (f.o_g && f.o_g->count()) job.scene.g = float(f.g);
+  if (f.o_mvb && f.o_mvb->count()) {
+    if (f.max_volume_bounces < 1 || f.max_volume_bounces > kMaxVolumeBounces)
+      throw Error("--max-volume-bounces must be between 1 and " +
+                  std::to_string(kMaxVolumeBounces));
+    job.scene.max_volume_bounces = uint32_t(f.max_volume_bounces);
+  }
+  if (!f.density.empty()) job.scene.density = parse_enum(kDensityNames, f.density, "--density");
   if (f.o_exposure && f.o_exposure->count()) job.exposure = float(f.exposure);
   if (std::isnan(job.build.resolution)) throw Error("--res must be a positive number, got nan");
   job.out = f.out;
@@ -156,6 +177,7 @@ RenderJob make_job(const RenderFlags& f, const std::string& default_scene) {
           "/" OC_INSTALLED_ASSETS_REL " or ../assets; or set OCTOCLOUD_ASSETS); give --model FILE");
     throw Error("no model: give --model FILE or a --scene with a model");
   }
+  job.build.coverage = needs_coverage(job.scene);
   validate_job(job);
   depth_for_resolution(job.build.resolution);  // a bad resolution fails here, before loading
   return job;

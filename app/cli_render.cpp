@@ -111,7 +111,7 @@ int run_render(const RenderFlags& f) {
   // more than the whole render's shadow rays (a fine resolution, a small image), shadow rays
   // give the same expectation for less: used unless --light-cache on insists.
   std::string estimator_reason = "as asked";
-  if (job.scene.estimator == LightEstimator::LightCache) {
+  if (reads_light_cache(job.scene)) {
     const double cache_cost =
         double(tree.header.leaf_count) * std::max<uint32_t>(1, job.scene.light_cache_samples);
     const double shadow_cost = double(job.frame.width) * job.frame.height * job.spp * 10.0;
@@ -125,7 +125,7 @@ int run_render(const RenderFlags& f) {
       std::cerr << "light: " << estimator_reason << "\n";
     }
   }
-  if (job.scene.estimator == LightEstimator::LightCache) {
+  if (reads_light_cache(job.scene)) {
     // The cache: a float per leaf and, while it is built, one per leaf per chunk of samples.
     const uint32_t samples = std::max<uint32_t>(1, job.scene.light_cache_samples);
     const double cache_bytes =
@@ -157,7 +157,8 @@ int run_render(const RenderFlags& f) {
     const uint32_t spp = renderer->samples_done();
     renderer->film().read_mean(rgb);
     float png_scale = job.exposure;
-    if (job.frame.aov == Aov::Count) {  // counts to grey: the image's largest count is white
+    if (job.frame.aov == Aov::Count || job.frame.aov == Aov::OpticalDepth) {
+      // counts and optical depths to grey: the image's largest value is white
       const float m = *std::max_element(rgb.begin(), rgb.end());
       png_scale = m > 0.0f ? 1.0f / m : 1.0f;
     } else if (job.frame.aov == Aov::Transmittance) {
@@ -187,6 +188,12 @@ int run_render(const RenderFlags& f) {
       s["max_memory_mb"] = job.max_memory_mb;
       s["alpha"] = job.scene.alpha;
       s["threshold"] = job.scene.threshold;
+      s["medium"] = {{"model", enum_name(kCloudModelNames, job.scene.model)},
+                     {"sigma_t", job.scene.sigma_t},
+                     {"albedo", vec_json(job.scene.cloud_albedo)},
+                     {"g", job.scene.g},
+                     {"density", enum_name(kDensityNames, job.scene.density)},
+                     {"max_volume_bounces", job.scene.max_volume_bounces}};
       s["model"] = job.model;
       s["camera"] = {{"eye", vec_json(job.camera.eye)},
                      {"target", vec_json(job.camera.target)},

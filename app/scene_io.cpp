@@ -61,6 +61,11 @@ uint32_t count_of(const json& j, const std::string& where, double lo, double hi)
   return uint32_t(v);
 }
 
+std::string string_of(const json& j, const std::string& where) {
+  if (!j.is_string()) throw Error(where + " must be a string");
+  return j.get<std::string>();
+}
+
 void check_keys(const json& obj, const std::string& where,
                 std::initializer_list<const char*> keys) {
   if (!obj.is_object())
@@ -154,7 +159,20 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
     if (j.contains("sky")) job.scene.sky = vec3_of(j["sky"], "sky");
     if (j.contains("cloud")) {
       const json& c = j["cloud"];
-      check_keys(c, "cloud.", {"alpha", "albedo", "threshold", "estimator", "light_cache_samples"});
+      check_keys(c, "cloud.",
+                 {"alpha", "albedo", "threshold", "estimator", "light_cache_samples", "model",
+                  "sigma_t", "g", "density", "max_volume_bounces"});
+      if (c.contains("model"))
+        job.scene.model =
+            parse_enum(kCloudModelNames, string_of(c["model"], "cloud.model"), "cloud.model");
+      if (c.contains("sigma_t")) job.scene.sigma_t = float_of(c["sigma_t"], "cloud.sigma_t");
+      if (c.contains("g")) job.scene.g = float_of(c["g"], "cloud.g");
+      if (c.contains("density"))
+        job.scene.density =
+            parse_enum(kDensityNames, string_of(c["density"], "cloud.density"), "cloud.density");
+      if (c.contains("max_volume_bounces"))
+        job.scene.max_volume_bounces =
+            count_of(c["max_volume_bounces"], "cloud.max_volume_bounces", 1, kMaxVolumeBounces);
       if (c.contains("alpha")) job.scene.alpha = float_of(c["alpha"], "cloud.alpha");
       if (c.contains("albedo")) job.scene.cloud_albedo = vec3_of(c["albedo"], "cloud.albedo");
       if (c.contains("threshold"))
@@ -263,6 +281,15 @@ void validate_job(const RenderJob& job) {
   if (s.sphere && !(s.sphere_radius > 0.0f)) throw Error("sphere radius must be > 0");
   if (s.sphere && !(s.sphere_ior >= 1.0f)) throw Error("sphere ior must be >= 1");
   if (s.max_bounces < 1 || s.max_bounces > 64) throw Error("max_bounces must be in [1, 64]");
+  if (!(s.sigma_t >= 0.0f && s.sigma_t <= kMaxSigmaT))
+    throw Error("sigma_t must be in [0, 1e8] per world unit");
+  if (!(s.g > -1.0f && s.g < 1.0f)) throw Error("g must be in (-1, 1)");
+  for (int k = 0; k < 3; ++k)
+    if (!(s.cloud_albedo[k] >= 0.0f && s.cloud_albedo[k] <= 1.0f) &&
+        s.model == CloudModel::Physical)
+      throw Error("the physical medium's albedo must be in [0, 1] per channel");
+  if (s.max_volume_bounces < 1 || s.max_volume_bounces > kMaxVolumeBounces)
+    throw Error("max_volume_bounces must be in [1, " + std::to_string(kMaxVolumeBounces) + "]");
   if (s.light_cache_samples < 1 || s.light_cache_samples > 1048576)
     throw Error("light_cache_samples must be in [1, 1048576]");
   if (job.spp < 1) throw Error("spp must be at least 1");

@@ -14,6 +14,7 @@ namespace oc {
 struct BuildOptions {
   double resolution = 0.02;  // leaf edge in normalised model units (largest side = 1)
   Fill fill = Fill::Shell;
+  bool coverage = false;  // also build Octree::coverage (the physical medium's coverage density)
   double max_octree_mb = 4096;  // refuse before allocating when the estimate is larger
   // Which flag set that budget, for the refusal's message ("" : --max-octree-mb).
   std::string budget_note;

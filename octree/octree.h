@@ -72,6 +72,9 @@ struct Octree {
   std::vector<OctreeNode> nodes;     // host memory, uploaded to the device in one copy
   std::vector<uint64_t> leaf_codes;  // Morton code of each leaf (leaf i), cell coordinates
   std::vector<OctreeBrick> bricks;   // from nodes and leaf codes by build_bricks()
+  // Per leaf (leaf order), q / 255 of the leaf inside the mesh's solid; its own array, empty
+  // unless the build was asked for it (BuildOptions::coverage). Host memory.
+  std::vector<uint8_t> coverage;
   uint32_t brick_base = 0;
   double build_seconds = 0.0;
   // Normalisation applied to the mesh: world = (file - file_center) * scale.

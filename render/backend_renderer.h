@@ -102,10 +102,15 @@ class BackendRenderer final : public Renderer {
     dev_.upload(bricks, tree.bricks, "the octree's bricks");
     // Leaf codes give the light cache its leaf centres (8 bytes a leaf, one copy).
     dev_.upload(leaf_codes, tree.leaf_codes, "the leaf codes");
+    // The physical medium's coverage density, one byte a leaf, when the octree has it.
+    typename Device::template Buffer<uint8_t> coverage;
+    if (!tree.coverage.empty()) dev_.upload(coverage, tree.coverage, "the leaf coverage");
     dev_.synchronize();  // no kernel still reads the arrays about to be released
     nodes_.swap(nodes);
     bricks_.swap(bricks);
     leaf_codes_.swap(leaf_codes);
+    coverage_.swap(coverage);
+    have_coverage_ = !tree.coverage.empty();
     header_ = tree.header;
     brick_base_ = tree.brick_base;
     have_tree_ = true;
@@ -173,17 +178,21 @@ class BackendRenderer final : public Renderer {
   }
 
  private:
-  void check_ready() const { OC_CHECK(have_tree_ && have_frame_); }
+  void check_ready() const {
+    OC_CHECK(have_tree_ && have_frame_);
+    if (needs_coverage(scene_) && !have_coverage_)
+      throw Error("coverage density needs an octree built with coverage (rebuild the octree)");
+  }
   uint32_t pixels() const { return uint32_t(film_.pixels()); }
   RenderParams params() {
     const OctreeView view{header_, nodes_.get(), bricks_.get(), brick_base_};
-    return make_render_params(view, cache_.get(), scene_, camera_, frame_);
+    return make_render_params(view, cache_.get(), have_coverage_ ? coverage_.get() : nullptr,
+                              scene_, camera_, frame_);
   }
-  // Only a beauty render with the cache estimator reads the cache: AOVs and shadow rays never
-  // build it.
+  // Only a beauty render of the report's model with the cache estimator reads the cache: AOVs,
+  // shadow rays and the physical medium never build it.
   void ensure_light_cache() {
-    if (cache_valid_ || frame_.aov != Aov::Beauty || scene_.estimator != LightEstimator::LightCache)
-      return;
+    if (cache_valid_ || frame_.aov != Aov::Beauty || !reads_light_cache(scene_)) return;
     cache_.resize(header_.leaf_count, "the light cache");
     RenderParams p = params();
     p.light_cache = nullptr;
@@ -211,13 +220,14 @@ class BackendRenderer final : public Renderer {
   typename Device::template Buffer<OctreeBrick> bricks_;
   uint32_t brick_base_ = 0;
   typename Device::template Buffer<uint64_t> leaf_codes_;
+  typename Device::template Buffer<uint8_t> coverage_;
   typename Device::template Buffer<float> cache_, cache_partial_;
   OctreeHeader header_{};
   Scene scene_{};
   Camera camera_{};
   FrameSettings frame_{};
   RenderStats stats_{};
-  bool have_tree_ = false, have_frame_ = false, cache_valid_ = false;
+  bool have_tree_ = false, have_frame_ = false, cache_valid_ = false, have_coverage_ = false;
 };
 
 }  // namespace oc

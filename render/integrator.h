@@ -1,5 +1,6 @@
 // The per-sample path tracer, written once for the CPU and the CUDA backend (docs/method.md,
-// sections 3 and 4): front-to-back compositing of the octree's leaves (equations 5-9), a
+// sections 3, 4 and 7): the report's front-to-back compositing of the octree's leaves
+// (equations 5-9) or the physical medium (render/medium.h), a
 // Lambertian ground, an optional glass or mirror sphere, a point light sampled on its sphere,
 // a constant sky, at most max_bounces bounces with Russian roulette, and the transmittance
 // threshold. No recursion and no virtual calls.
@@ -12,6 +13,7 @@
 #include "base/rng.h"
 #include "octree/traversal.h"
 #include "render/camera.h"
+#include "render/medium.h"
 #include "render/scene.h"
 
 namespace oc {
@@ -20,6 +22,7 @@ namespace oc {
 struct RenderParams {
   OctreeView tree;
   const float* light_cache = nullptr;  // per leaf: mean transmittance to the light (or null)
+  const uint8_t* coverage = nullptr;   // per leaf: q / 255 inside the solid (Density::Coverage)
   Scene scene;
   CameraFrame camera;
   uint32_t seed = 1;
@@ -76,6 +79,11 @@ struct TransmittanceVisitor {
   }
 };
 
+OC_HD OC_INLINE LeafExtinction leaf_extinction(const RenderParams& p) {
+  return LeafExtinction{p.scene.sigma_t,
+                        p.scene.density == Density::Coverage ? p.coverage : nullptr};
+}
+
 // Transmittance from point x to point y through the cloud (and 0 if the sphere or the ground
 // blocks the segment).
 // OC_SHADOW_TRAVERSAL_NOINLINE (defined only by one diagnostic variant of the GPU tests,
@@ -92,6 +100,12 @@ OC_HD OC_SHADOW_LINKAGE float shadow_transmittance(const RenderParams& p, const 
   const Ray ray{x, y - x};
   if (s.sphere && hit_sphere(s, ray, kRayEpsilon, 1.0f) > 0.0f) return 0.0f;
   if (s.ground && ((x.y - s.ground_y) * (y.y - s.ground_y) < 0.0f)) return 0.0f;
+  if (s.model == CloudModel::Physical) {
+    OpticalDepthVisitor v{RayChords(p.tree.header, ray), leaf_extinction(p), 0.0, 1.0,
+                          tau_cutoff(s.threshold)};
+    traverse(p.tree, ray, 0.0f, 1.0f, v);
+    return v.tau < v.tau_stop ? transmittance_of(v.tau) : 0.0f;
+  }
   TransmittanceVisitor v{1.0f - s.alpha, s.threshold, skip_leaf};
   traverse(p.tree, ray, 0.0f, 1.0f, v);
   return v.transmittance;
@@ -173,7 +187,8 @@ struct PathState {
   Vec3 beta;      // path throughput
   Vec3 radiance;  // radiance gathered so far
   Rng rng;
-  uint32_t bounce;
+  uint32_t bounce;          // surface interactions so far
+  uint32_t volume_bounces;  // scattering events in the physical medium so far
   bool alive;
 };
 
@@ -190,8 +205,57 @@ OC_HD OC_INLINE PathState path_begin(const RenderParams& p, int i, int j, uint32
   st.beta = Vec3(1.0f);
   st.radiance = Vec3(0.0f);
   st.bounce = 0;
+  st.volume_bounces = 0;
   st.alive = true;
   return st;
+}
+
+// The physical medium along [0, t_surface) of the path's ray (render/medium.h). Returns false when
+// the ray reaches the surface or the sky, its weight already in st.beta (1 for a sampled free
+// flight that passed, the exact transmittance for a medium that only absorbs); true when the step
+// ends here: a collision (next-event estimation to the light, then a direction from the phase
+// function; st.alive says whether the path goes on) or a path absorbed.
+OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_surface) {
+  const Scene& s = p.scene;
+  const RayChords chords(p.tree.header, st.ray);
+  const double tmax = double(t_surface);
+  if (!(max_component(s.cloud_albedo) > 0.0f)) {  // albedo 0: nothing scatters, no sampling
+    OpticalDepthVisitor v{chords, leaf_extinction(p), 0.0, tmax, tau_cutoff(s.threshold)};
+    traverse(p.tree, st.ray, 0.0f, t_surface, v);
+    const float tr = v.tau < v.tau_stop ? transmittance_of(v.tau) : 0.0f;
+    if (!(tr > 0.0f)) return true;
+    st.beta *= tr;
+    return false;
+  }
+  FreeFlightVisitor v{chords, leaf_extinction(p), 0.0, tmax, sample_optical_depth(st.rng)};
+  traverse(p.tree, st.ray, 0.0f, t_surface, v);
+  if (v.t_hit < 0.0) return false;
+  // A collision at x: it scatters with probability albedo = sigma_s / sigma_t, carried as a weight.
+  const Vec3 x = st.ray.o + st.ray.d * float(v.t_hit);
+  const Vec3 w = normalize(st.ray.d);
+  st.beta *= s.cloud_albedo;
+  if (max_component(s.light_intensity) > 0.0f) {
+    // In-scattered light: I p(w . wi) T / d^2 (the point light's radiant intensity over d^2).
+    const Vec3 y = sample_light(s, st.rng);
+    const Vec3 wi = y - x;
+    const float d2 = dot(wi, wi);
+    const float tr = shadow_transmittance(p, x, y, ~0u);
+    if (tr > 0.0f && d2 > 0.0f)
+      st.radiance +=
+          st.beta * s.light_intensity * (tr * hg_phase(dot(w, wi) * (1.0f / sqrtf(d2)), s.g) / d2);
+  }
+  if (++st.volume_bounces >= s.max_volume_bounces) return true;
+  st.ray = Ray{x, sample_hg(w, s.g, st.rng)};
+  // Russian roulette from the fourth scattering event on: survive with probability max(beta).
+  if (st.volume_bounces >= 4) {
+    const float q = fminf(1.0f, max_component(st.beta));
+    if (q < 1.0f) {
+      if (!(st.rng.uniform() < q)) return true;
+      st.beta = st.beta * (1.0f / q);
+    }
+  }
+  st.alive = true;
+  return true;
 }
 
 // One bounce: the cloud in front of the nearest surface, then the surface (direct light and the
@@ -202,7 +266,7 @@ OC_HD inline void path_step(const RenderParams& p, PathState& st) {
   Ray& ray = st.ray;
   Vec3& beta = st.beta;
   Rng& rng = st.rng;
-  const uint32_t bounce = st.bounce++;
+  const uint32_t bounce = st.bounce;
   st.alive = false;
   // Nearest surface.
   float t_surface = inf;
@@ -222,11 +286,16 @@ OC_HD inline void path_step(const RenderParams& p, PathState& st) {
     }
   }
   // The cloud in front of it.
-  CompositeVisitor cv{&p, &rng};
-  traverse(p.tree, ray, 0.0f, t_surface, cv);
-  st.radiance += beta * cv.radiance;
-  if (cv.absorbed) return;
-  beta *= cv.transmittance;
+  if (s.model == CloudModel::Physical) {
+    if (medium_segment(p, st, t_surface)) return;
+  } else {
+    CompositeVisitor cv{&p, &rng};
+    traverse(p.tree, ray, 0.0f, t_surface, cv);
+    st.radiance += beta * cv.radiance;
+    if (cv.absorbed) return;
+    beta *= cv.transmittance;
+  }
+  st.bounce = bounce + 1;
   if (surface == 0) {
     st.radiance += beta * s.sky;
     return;
@@ -283,11 +352,21 @@ OC_HD inline void path_step(const RenderParams& p, PathState& st) {
 }
 
 // The AOVs: one value of the primary ray, in all three channels.
+// Optical depth and transmittance read the physical medium's sigma_t and density; transmittance
+// in the report's model is (1 - alpha)^count.
 OC_HD OC_INLINE Vec3 render_aov(const RenderParams& p, const Ray& ray) {
   if (p.aov == Aov::Count) {
     CountVisitor v;
     traverse(p.tree, ray, 0.0f, oc_inf(), v);
     return Vec3(v.count);
+  }
+  if (p.aov == Aov::OpticalDepth ||
+      (p.aov == Aov::Transmittance && p.scene.model == CloudModel::Physical)) {
+    const bool depth = p.aov == Aov::OpticalDepth;
+    OpticalDepthVisitor v{RayChords(p.tree.header, ray), leaf_extinction(p), 0.0, oc_inf(),
+                          depth ? oc_inf() : 110.0};
+    traverse(p.tree, ray, 0.0f, oc_inf(), v);
+    return Vec3(depth ? float(v.tau) : transmittance_of(v.tau));
   }
   TransmittanceVisitor v{1.0f - p.scene.alpha, 0.0f, ~0u};
   traverse(p.tree, ray, 0.0f, oc_inf(), v);

@@ -22,11 +22,12 @@ bool operator==(const FrameSettings& a, const FrameSettings& b) {
 }
 
 RenderParams make_render_params(const OctreeView& tree, const float* light_cache,
-                                const Scene& scene, const Camera& camera,
+                                const uint8_t* coverage, const Scene& scene, const Camera& camera,
                                 const FrameSettings& frame) {
   RenderParams p;
   p.tree = tree;
-  p.light_cache = scene.estimator == LightEstimator::LightCache ? light_cache : nullptr;
+  p.light_cache = reads_light_cache(scene) ? light_cache : nullptr;
+  p.coverage = coverage;
   p.scene = scene;
   p.camera = make_camera_frame(camera, frame.width, frame.height);
   p.seed = frame.seed;

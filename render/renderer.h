@@ -72,9 +72,16 @@ class Renderer {
 std::unique_ptr<Renderer> make_cpu_renderer();
 // The CUDA backend: render/cuda/cuda_renderer.h. Choosing a backend: app/renderer_factory.h.
 
-// Builds the RenderParams both backends pass to their kernels.
+// Builds the RenderParams both backends pass to their kernels. coverage: per leaf, in the
+// backend's memory, or null (the octree was built without it).
 RenderParams make_render_params(const OctreeView& tree, const float* light_cache,
-                                const Scene& scene, const Camera& camera,
+                                const uint8_t* coverage, const Scene& scene, const Camera& camera,
                                 const FrameSettings& frame);
+
+// Whether a scene's beauty render reads the per-leaf light cache: the report's model with the
+// cache estimator.
+inline bool reads_light_cache(const Scene& s) {
+  return s.model == CloudModel::Report && s.estimator == LightEstimator::LightCache;
+}
 
 }  // namespace oc

@@ -12,17 +12,32 @@
 namespace oc {
 
 enum class SphereMaterial : uint32_t { Glass = 0, Mirror = 1 };
-enum class Aov : uint32_t { Beauty = 0, Transmittance = 1, Count = 2 };
+enum class Aov : uint32_t { Beauty = 0, Transmittance = 1, Count = 2, OpticalDepth = 3 };
 enum class LightEstimator : uint32_t { ShadowRays = 0, LightCache = 1 };
+// The cloud's model: the report's (a fixed opacity per leaf crossed) or a physical medium
+// (extinction per unit length, multiple scattering; docs/method.md, section 7).
+enum class CloudModel : uint32_t { Report = 0, Physical = 1 };
+// How the physical medium fills a leaf: sigma_t everywhere, or sigma_t times the leaf's coverage
+// (the fraction of the leaf inside the mesh's solid, built with the octree).
+enum class Density : uint32_t { Uniform = 0, Coverage = 1 };
 
 // Names in scene files, on the command line and in --stats (base/enum_names.h: enum_name,
 // parse_enum).
 constexpr EnumName<SphereMaterial> kSphereMaterialNames[] = {{SphereMaterial::Glass, "glass"},
                                                              {SphereMaterial::Mirror, "mirror"}};
-constexpr EnumName<Aov> kAovNames[] = {
-    {Aov::Beauty, "beauty"}, {Aov::Transmittance, "transmittance"}, {Aov::Count, "count"}};
+constexpr EnumName<Aov> kAovNames[] = {{Aov::Beauty, "beauty"},
+                                       {Aov::Transmittance, "transmittance"},
+                                       {Aov::Count, "count"},
+                                       {Aov::OpticalDepth, "optical-depth"}};
+constexpr EnumName<CloudModel> kCloudModelNames[] = {{CloudModel::Report, "report"},
+                                                     {CloudModel::Physical, "physical"}};
+constexpr EnumName<Density> kDensityNames[] = {{Density::Uniform, "uniform"},
+                                               {Density::Coverage, "coverage"}};
 constexpr EnumName<LightEstimator> kEstimatorNames[] = {{LightEstimator::ShadowRays, "shadow"},
                                                         {LightEstimator::LightCache, "cache"}};
+
+constexpr uint32_t kMaxVolumeBounces = 1u << 20;
+constexpr float kMaxSigmaT = 1e8f;  // per world unit
 
 struct Scene {
   // Sky: constant radiance seen by rays that leave the scene.
@@ -49,8 +64,22 @@ struct Scene {
   float threshold = 0.0f;
   LightEstimator estimator = LightEstimator::ShadowRays;
   uint32_t light_cache_samples = 64;  // light-sphere samples averaged per leaf by the cache
-  uint32_t max_bounces = 5;
+  uint32_t max_bounces = 5;           // surface interactions per path
+  // The physical medium (model == Physical): extinction sigma_t per world unit in every leaf
+  // (times the leaf's coverage with Density::Coverage), single-scattering albedo cloud_albedo,
+  // Henyey-Greenstein anisotropy g in (-1, 1), at most max_volume_bounces scattering events per
+  // path (Russian roulette from the fourth on). alpha and estimator belong to the report's model.
+  CloudModel model = CloudModel::Report;
+  float sigma_t = 20.0f;
+  float g = 0.0f;
+  Density density = Density::Uniform;
+  uint32_t max_volume_bounces = 1024;
 };
+
+// Whether rendering the scene needs the octree's per-leaf coverage (BuildOptions::coverage).
+inline bool needs_coverage(const Scene& s) {
+  return s.model == CloudModel::Physical && s.density == Density::Coverage;
+}
 
 // Exact equality of every field (render/scene.cpp; a compile-time guard there fails when a field
 // is added and these were not updated). A frame whose scene compares equal keeps its samples.

@@ -246,7 +246,7 @@ TEST(GpuRender, LoopedSamplesEqualFreshThreads) {
   RenderJob job = small_job(Aov::Beauty, LightEstimator::ShadowRays, true);
   const Octree tree = build_octree(load_mesh(job.model), job.build);
   const RenderParams params =
-      make_render_params(tree.view(), nullptr, job.scene, job.camera, job.frame);
+      make_render_params(tree.view(), nullptr, nullptr, job.scene, job.camera, job.frame);
   const uint32_t first = 3, samples = 16;
   const uint32_t pixels = uint32_t(job.frame.width * job.frame.height);
   std::vector<float> cpu(size_t(pixels) * samples * 3);
