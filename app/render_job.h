@@ -28,7 +28,8 @@ struct RenderJob {
   bool light_cache_forced = false;  // --light-cache on: keep the cache even where it costs more
 };
 
-// Reads a scene file (JSON) into job; relative model paths are relative to the scene file.
+// Reads a scene file (JSON) into job; relative model paths are relative to the scene file. Sets
+// job.build.coverage when the scene's medium needs it (needs_coverage).
 // Throws oc::Error with the file name and the offending key.
 // A FIFO, a device or a file over 16 MiB is refused at once; numbers beyond the float range
 // (1e39) are refused, not turned into infinities.

@@ -220,6 +220,7 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
               parse_enum(kSphereMaterialNames, s["material"].get<std::string>(), "sphere.material");
       }
     }
+    job.build.coverage = needs_coverage(job.scene);
   } catch (const json::exception& e) {
     throw Error(path + ": " + e.what());
   } catch (const Error& e) {

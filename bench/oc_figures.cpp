@@ -7,6 +7,9 @@
 //   oc_figures --estimators [--ref FILE.pfm]                    time to relMSE 1e-3 / 1e-4
 //   oc_figures --throughput                                     samples/s, steps/s, passes/s
 //   oc_figures --blocks                                         OC_CUDA_BLOCK sweep
+//   oc_figures --physical [--phys-ref-spp 16384] [--phys-size 1024]   the physical cloud: time to
+//                                                  relMSE 1e-2 / 1e-3, samples/s, scattering
+//                                                  events a path, 1920x1080 passes/s
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -90,6 +93,100 @@ std::vector<float> reference(Renderer& r, Setup s, uint32_t spp, uint32_t cache_
   return ref;
 }
 
+// Mean scattering events a path of the physical scene, on the host (the integrator's own
+// path_step, a grid of pixels, a few samples each).
+double mean_scatter_events(const Setup& s, int grid, uint32_t spp) {
+  const RenderParams p = make_render_params(
+      s.tree.view(), nullptr, s.tree.coverage.empty() ? nullptr : s.tree.coverage.data(),
+      s.job.scene, s.job.camera, s.job.frame);
+  double events = 0;
+  for (int gy = 0; gy < grid; ++gy)
+    for (int gx = 0; gx < grid; ++gx)
+      for (uint32_t k = 0; k < spp; ++k) {
+        const int i = (2 * gx + 1) * s.job.frame.width / (2 * grid),
+                  j = (2 * gy + 1) * s.job.frame.height / (2 * grid);
+        PathState st = path_begin(p, i, j, k);
+        while (st.alive) path_step(p, st);
+        events += st.volume_bounces;
+      }
+  return events / (double(grid) * grid * spp);
+}
+
+// The cloud benchmark: the solid bunny at r = 0.01 with coverage density, optical
+// thickness about 20 across, albedo 0.97, g = 0.85, all bounces (bunny-cloud.json).
+void run_physical(Renderer& r, const std::string& scene, int size, uint32_t ref_spp,
+                  const std::string& out_dir, json& out) {
+  Setup s = load_setup(scene, 0, size, size, LightEstimator::ShadowRays);
+  r.set_octree(s.tree);
+  std::printf("\nPhysical cloud: %s, r=%g %s, %u leaves, coverage %s, %dx%d\n", scene.c_str(),
+              s.tree.header.resolution, fill_name(s.tree.fill), s.tree.header.leaf_count,
+              s.tree.coverage.empty() ? "no" : "yes", size, size);
+  const double ref_secs = render_timed(r, s, ref_spp, 64, 0xC0FFEEu);
+  std::vector<float> ref;
+  r.film().read_mean(ref);
+  write_pfm(out_dir + "/cloud-ref.pfm", ref, size, size);
+  std::printf("reference: %u spp in %.2f s (%.1f Msamples/s)\n", ref_spp, ref_secs,
+              double(size) * size * ref_spp / ref_secs / 1e6);
+  FrameSettings f = s.job.frame;
+  f.seed = 7;
+  r.set_frame(s.job.scene, s.job.camera, f);
+  r.render_pass(1);
+  r.reset();
+  double secs = 0, t2 = -1, t3 = -1;
+  uint32_t s2 = 0, s3 = 0, next = 1;
+  json curve;
+  std::printf("%8s %12s %12s\n", "spp", "seconds", "relMSE");
+  while (r.samples_done() < ref_spp / 4) {
+    while (r.samples_done() < next) {
+      r.render_pass(std::min<uint32_t>(64, next - r.samples_done()));
+      secs += r.stats().last_pass_seconds;
+    }
+    std::vector<float> img;
+    r.film().read_mean(img);
+    const double e = relative_mse(img, ref);
+    std::printf("%8u %12.4f %12.4g\n", r.samples_done(), secs, e);
+    curve.push_back({{"spp", r.samples_done()}, {"seconds", secs}, {"relMSE", e}});
+    if (t2 < 0 && e <= 1e-2) t2 = secs, s2 = r.samples_done();
+    if (t3 < 0 && e <= 1e-3) t3 = secs, s3 = r.samples_done();
+    if (next == 64) {
+      const auto png = linear_to_srgb8(img, 1.0f);
+      write_png_rgba(out_dir + "/cloud-64spp.png", png.data(), size, size);
+    }
+    if (t3 >= 0) break;
+    next *= 2;
+  }
+  const double events = mean_scatter_events(s, 32, 4);
+  std::printf(
+      "time to relMSE 1e-2: %.4f s (%u spp); 1e-3: %.4f s (%u spp); %.1f Msamples/s; "
+      "%.2f scattering events a path\n",
+      t2, s2, t3, s3, double(size) * size * r.samples_done() / secs / 1e6, events);
+  // The viewer's rate: 1920x1080, 1 spp a pass.
+  s.job.frame.width = 1920;
+  s.job.frame.height = 1080;
+  r.set_frame(s.job.scene, s.job.camera, s.job.frame);
+  for (int i = 0; i < 5; ++i) r.render_pass(1);
+  std::vector<double> t;
+  for (int i = 0; i < 50; ++i) {
+    r.render_pass(1);
+    t.push_back(r.stats().last_pass_seconds);
+  }
+  std::nth_element(t.begin(), t.begin() + 25, t.end());
+  std::printf("1920x1080, 1 spp a pass: %.3f ms a pass (median of 50), %.1f passes/s\n",
+              t[25] * 1e3, 1.0 / t[25]);
+  out["physical"] = {{"scene", scene},
+                     {"size", size},
+                     {"reference_spp", ref_spp},
+                     {"reference_seconds", ref_secs},
+                     {"t_1e-2", t2},
+                     {"spp_1e-2", s2},
+                     {"t_1e-3", t3},
+                     {"spp_1e-3", s3},
+                     {"samples_per_second", double(size) * size * r.samples_done() / secs},
+                     {"scatter_events_per_path", events},
+                     {"viewer_ms_per_pass_1080p", t[25] * 1e3},
+                     {"curve", curve}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -127,6 +224,12 @@ int main(int argc, char** argv) {
   app.add_option("--fig7-ref-spp", fig7_ref_spp);
   app.add_option("--fig7-size", fig7_w);
   app.add_option("--dragon-scene", dragon_scene);
+  bool physical = false;
+  uint32_t phys_ref_spp = 16384;
+  int phys_size = 1024;
+  app.add_flag("--physical", physical, "the physical cloud scene (assets/scenes/bunny-cloud.json)");
+  app.add_option("--phys-ref-spp", phys_ref_spp);
+  app.add_option("--phys-size", phys_size);
   CLI11_PARSE(app, argc, argv);
   fig7_h = fig7_w * 3 / 4;
   try {
@@ -391,6 +494,8 @@ int main(int argc, char** argv) {
         }
       }
     }
+    if (physical)
+      run_physical(*r, assets + "/scenes/bunny-cloud.json", phys_size, phys_ref_spp, out_dir, out);
     std::ofstream(out_dir + "/figures.json") << out.dump(2) << "\n";
   } catch (const Error& e) {
     std::fprintf(stderr, "oc_figures: %s\n", e.what());

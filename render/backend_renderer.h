@@ -141,7 +141,9 @@ class BackendRenderer final : public Renderer {
     const uint32_t first = film_.samples();
     stats_.last_pass_seconds = dev_.timed([&] {
       if (!dev_.custom_pass(p, film, first, spp))
-        dev_.for_each(pixels(), RenderPassKernel{p, film, first, spp}, "render pass");
+        with_render_pass_kernel(p, film, first, spp, [&](const auto& kernel) {
+          dev_.for_each(pixels(), kernel, "render pass");
+        });
     });
     film_.add_samples(spp);
   }

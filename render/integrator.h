@@ -94,21 +94,33 @@ OC_HD OC_INLINE LeafExtinction leaf_extinction(const RenderParams& p) {
 #else
 #define OC_SHADOW_LINKAGE inline
 #endif
-OC_HD OC_SHADOW_LINKAGE float shadow_transmittance(const RenderParams& p, const Vec3& x,
-                                                   const Vec3& y, uint32_t skip_leaf) {
+// The cloud's model is a template parameter (one compiled path per model, so the report's kernel
+// carries none of the physical medium's registers); the functions without it dispatch on
+// p.scene.model.
+template <CloudModel M>
+OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, const Vec3& x,
+                                                       const Vec3& y, uint32_t skip_leaf) {
   const Scene& s = p.scene;
   const Ray ray{x, y - x};
   if (s.sphere && hit_sphere(s, ray, kRayEpsilon, 1.0f) > 0.0f) return 0.0f;
   if (s.ground && ((x.y - s.ground_y) * (y.y - s.ground_y) < 0.0f)) return 0.0f;
-  if (s.model == CloudModel::Physical) {
+  if constexpr (M == CloudModel::Physical) {
     OpticalDepthVisitor v{RayChords(p.tree.header, ray), leaf_extinction(p), 0.0, 1.0,
                           tau_cutoff(s.threshold)};
     traverse(p.tree, ray, 0.0f, 1.0f, v);
     return v.tau < v.tau_stop ? transmittance_of(v.tau) : 0.0f;
+  } else {
+    TransmittanceVisitor v{1.0f - s.alpha, s.threshold, skip_leaf};
+    traverse(p.tree, ray, 0.0f, 1.0f, v);
+    return v.transmittance;
   }
-  TransmittanceVisitor v{1.0f - s.alpha, s.threshold, skip_leaf};
-  traverse(p.tree, ray, 0.0f, 1.0f, v);
-  return v.transmittance;
+}
+
+OC_HD inline float shadow_transmittance(const RenderParams& p, const Vec3& x, const Vec3& y,
+                                        uint32_t skip_leaf) {
+  return p.scene.model == CloudModel::Physical
+             ? shadow_transmittance_for<CloudModel::Physical>(p, x, y, skip_leaf)
+             : shadow_transmittance_for<CloudModel::Report>(p, x, y, skip_leaf);
 }
 
 // Front-to-back compositing of voxels lit by the point light (equations 7 and 8).
@@ -129,7 +141,8 @@ struct CompositeVisitor {
       const Vec3 x = leaf_center(p->tree.header, cell);
       const Vec3 y = sample_light(s, *rng);
       const Vec3 to_light = y - x;
-      arrival = shadow_transmittance(*p, x, y, leaf) / dot(to_light, to_light);
+      arrival =
+          shadow_transmittance_for<CloudModel::Report>(*p, x, y, leaf) / dot(to_light, to_light);
     }
     const Vec3 c = s.cloud_albedo * s.light_intensity * arrival;
     radiance += c * (transmittance * s.alpha);
@@ -239,7 +252,7 @@ OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_s
     const Vec3 y = sample_light(s, st.rng);
     const Vec3 wi = y - x;
     const float d2 = dot(wi, wi);
-    const float tr = shadow_transmittance(p, x, y, ~0u);
+    const float tr = shadow_transmittance_for<CloudModel::Physical>(p, x, y, ~0u);
     if (tr > 0.0f && d2 > 0.0f)
       st.radiance +=
           st.beta * s.light_intensity * (tr * hg_phase(dot(w, wi) * (1.0f / sqrtf(d2)), s.g) / d2);
@@ -260,7 +273,8 @@ OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_s
 
 // One bounce: the cloud in front of the nearest surface, then the surface (direct light and the
 // next direction) or the sky. Clears st.alive when the path ends.
-OC_HD inline void path_step(const RenderParams& p, PathState& st) {
+template <CloudModel M>
+OC_HD inline void path_step_for(const RenderParams& p, PathState& st) {
   const Scene& s = p.scene;
   const float inf = oc_inf();
   Ray& ray = st.ray;
@@ -286,7 +300,7 @@ OC_HD inline void path_step(const RenderParams& p, PathState& st) {
     }
   }
   // The cloud in front of it.
-  if (s.model == CloudModel::Physical) {
+  if constexpr (M == CloudModel::Physical) {
     if (medium_segment(p, st, t_surface)) return;
   } else {
     CompositeVisitor cv{&p, &rng};
@@ -311,7 +325,7 @@ OC_HD inline void path_step(const RenderParams& p, PathState& st) {
     const float d2 = dot(wi, wi);
     const float cos_l = dot(n, wi) * (1.0f / sqrtf(d2));
     if (cos_l > 0.0f) {
-      const float tr = shadow_transmittance(p, x + n * kRayEpsilon, y, ~0u);
+      const float tr = shadow_transmittance_for<M>(p, x + n * kRayEpsilon, y, ~0u);
       st.radiance += beta * s.ground_albedo * s.light_intensity * (tr * cos_l / (kPi * d2));
     }
     if (last) return;
@@ -351,6 +365,13 @@ OC_HD inline void path_step(const RenderParams& p, PathState& st) {
   st.alive = true;
 }
 
+OC_HD inline void path_step(const RenderParams& p, PathState& st) {
+  if (p.scene.model == CloudModel::Physical)
+    path_step_for<CloudModel::Physical>(p, st);
+  else
+    path_step_for<CloudModel::Report>(p, st);
+}
+
 // The AOVs: one value of the primary ray, in all three channels.
 // Optical depth and transmittance read the physical medium's sigma_t and density; transmittance
 // in the report's model is (1 - alpha)^count.
@@ -375,11 +396,19 @@ OC_HD OC_INLINE Vec3 render_aov(const RenderParams& p, const Ray& ray) {
 
 // One sample of pixel (i, j), sample number `sample` (0-based): RGB radiance, or the AOV in
 // all three channels.
-OC_HD inline Vec3 render_sample(const RenderParams& p, int i, int j, uint32_t sample) {
+// The beauty sample of model M (p.aov is not read).
+template <CloudModel M>
+OC_HD inline Vec3 beauty_sample_for(const RenderParams& p, int i, int j, uint32_t sample) {
   PathState st = path_begin(p, i, j, sample);
-  if (p.aov != Aov::Beauty) return render_aov(p, st.ray);
-  while (st.alive) path_step(p, st);
+  while (st.alive) path_step_for<M>(p, st);
   return st.radiance;
+}
+
+OC_HD inline Vec3 render_sample(const RenderParams& p, int i, int j, uint32_t sample) {
+  if (p.aov != Aov::Beauty) return render_aov(p, path_begin(p, i, j, sample).ray);
+  return p.scene.model == CloudModel::Physical
+             ? beauty_sample_for<CloudModel::Physical>(p, i, j, sample)
+             : beauty_sample_for<CloudModel::Report>(p, i, j, sample);
 }
 
 }  // namespace oc

@@ -10,7 +10,12 @@
 
 namespace oc {
 
-// Adds `samples` samples to every pixel of the film (render/film.h).
+// Adds `samples` samples to every pixel of the film (render/film.h): the beauty of cloud model
+// M, or (M unused) the AOVs. One compiled kernel each, so the report's beauty kernel carries no
+// register of the physical medium or of the AOVs; with_render_pass_kernel picks the frame's.
+enum class PassKind { ReportBeauty, PhysicalBeauty, Aov };
+
+template <PassKind K>
 struct RenderPassKernel {
   RenderParams params;
   FilmView film;          // host or device memory, as the backend
@@ -20,12 +25,32 @@ struct RenderPassKernel {
     const int w = params.camera.width;
     const int i = int(pixel % uint32_t(w)), j = int(pixel / uint32_t(w));
     double pass[kFilmSlots] = {0.0, 0.0, 0.0, 0.0};
-    for (uint32_t s = 0; s < samples; ++s)
-      accumulate_sample(pass, render_sample(params, i, j, first_sample + s));
+    for (uint32_t s = 0; s < samples; ++s) {
+      const uint32_t n = first_sample + s;
+      if constexpr (K == PassKind::ReportBeauty)
+        accumulate_sample(pass, beauty_sample_for<CloudModel::Report>(params, i, j, n));
+      else if constexpr (K == PassKind::PhysicalBeauty)
+        accumulate_sample(pass, beauty_sample_for<CloudModel::Physical>(params, i, j, n));
+      else
+        accumulate_sample(pass, render_aov(params, path_begin(params, i, j, n).ray));
+    }
     double* a = film.pixel(pixel);
     for (uint32_t c = 0; c < kFilmSlots; ++c) a[c] += pass[c];
   }
 };
+
+// Calls launch(kernel) with the render-pass kernel of the frame (AOV, or the beauty of the
+// scene's cloud model). Host code.
+template <class Launch>
+void with_render_pass_kernel(const RenderParams& p, const FilmView& film, uint32_t first,
+                             uint32_t samples, Launch&& launch) {
+  if (p.aov != Aov::Beauty)
+    launch(RenderPassKernel<PassKind::Aov>{p, film, first, samples});
+  else if (p.scene.model == CloudModel::Physical)
+    launch(RenderPassKernel<PassKind::PhysicalBeauty>{p, film, first, samples});
+  else
+    launch(RenderPassKernel<PassKind::ReportBeauty>{p, film, first, samples});
+}
 
 // Per-leaf light cache: the mean over light_cache_samples points y on the light's sphere of
 // T(x, y) / |y - x|^2 from the leaf's centre x, i.e. exactly the factor the shadow-ray estimator
@@ -60,7 +85,8 @@ struct LightCachePartialKernel {
     for (uint32_t k = begin; k < end; ++k) {
       const Vec3 y = sample_light(params.scene, rng);
       const Vec3 to_light = y - x;
-      sum += shadow_transmittance(params, x, y, leaf) / dot(to_light, to_light);
+      sum += shadow_transmittance_for<CloudModel::Report>(params, x, y, leaf) /
+             dot(to_light, to_light);
     }
     partial[index] = sum;
   }

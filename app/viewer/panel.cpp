@@ -67,8 +67,47 @@ void octree_section(ViewSettings& s, const PanelInfo& info, PanelActions& a) {
   }
 }
 
+// The cloud's model: the report's (alpha per leaf) or the physical medium (docs/method.md,
+// section 7). Every control is live; coverage density rebuilds the octree with coverage.
+void medium_section(ViewSettings& s, PanelActions& a) {
+  if (!ImGui::CollapsingHeader("Medium", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  Scene& sc = s.scene;
+  int model = sc.model == CloudModel::Physical ? 1 : 0;
+  if (ImGui::Combo("model", &model, "report (alpha per leaf)\0physical (extinction)\0")) {
+    sc.model = model == 1 ? CloudModel::Physical : CloudModel::Report;
+    if (needs_coverage(sc)) a.rebuild = true;
+  }
+  if (sc.model != CloudModel::Physical) return;
+  ImGui::SliderFloat("sigma_t", &sc.sigma_t, 1e-3f, 1e4f, "%.4g /unit",
+                     ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("extinction per world unit (the model's largest side is 1)");
+  ImGui::ColorEdit3("albedo", &sc.cloud_albedo.x, ImGuiColorEditFlags_Float);
+  ImGui::SliderFloat("g", &sc.g, -0.99f, 0.99f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Henyey-Greenstein anisotropy: > 0 forward, < 0 backward, 0 isotropic");
+  int bounces = int(sc.max_volume_bounces);
+  if (ImGui::SliderInt("volume bounces", &bounces, 1, 4096, "%d",
+                       ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp))
+    sc.max_volume_bounces = uint32_t(bounces < 1 ? 1 : bounces);
+  int density = sc.density == Density::Coverage ? 1 : 0;
+  if (ImGui::Combo("density", &density, "uniform\0coverage\0")) {
+    sc.density = density == 1 ? Density::Coverage : Density::Uniform;
+    if (needs_coverage(sc)) a.rebuild = true;
+  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("coverage: sigma_t times each leaf's fraction inside the solid");
+}
+
 void cloud_section(ViewSettings& s) {
   if (!ImGui::CollapsingHeader("Cloud", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (s.scene.model == CloudModel::Physical) {
+    ImGui::SliderFloat("threshold", &s.scene.threshold, 0.0f, 0.99f, "%.3f",
+                       ImGuiSliderFlags_AlwaysClamp);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("transmittance threshold of shadow rays (0 = off)");
+    return;
+  }
   ImGui::SliderFloat("alpha", &s.scene.alpha, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
   ImGui::SliderFloat("threshold", &s.scene.threshold, 0.0f, 0.99f, "%.3f",
                      ImGuiSliderFlags_AlwaysClamp);
@@ -157,6 +196,7 @@ PanelActions draw_panel(ViewSettings& s, const PanelInfo& info) {
       if (ImGui::SmallButton("dismiss")) a.dismiss_error = true;
     }
     octree_section(s, info, a);
+    medium_section(s, a);
     cloud_section(s);
     light_section(s);
     render_section(s, info);

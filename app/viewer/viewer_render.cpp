@@ -86,6 +86,7 @@ bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interactin
     pending_tree_.reset();
     try {
       renderer_->set_octree(*tree);  // resets accumulation; all or nothing
+      tree_has_coverage_ = !tree->coverage.empty();
       samples_done_ = renderer_->samples_done();
       image_dirty_ = false;  // the shown image stays until the first pass of the new octree
     } catch (const Error& e) {
@@ -127,6 +128,9 @@ void ViewerRender::apply_inputs(const ViewSettings& s, int fw, int fh) {
   want.scene = s.scene;
   want.camera = s.camera;
   want.frame = frame_;  // seed, jitter, AOV from the command line
+  // Coverage density waits for the octree built with coverage; until it lands the shown octree
+  // renders with uniform density.
+  if (needs_coverage(want.scene) && !tree_has_coverage_) want.scene.density = Density::Uniform;
   const bool content_changed =
       !have_applied_ || want.scene != applied_.scene || want.camera != applied_.camera;
   const Clock::time_point now = Clock::now();

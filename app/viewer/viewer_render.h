@@ -86,6 +86,7 @@ class ViewerRender final : public OctreeSink {
   FrameScheduler scheduler_{0.03, 1};
 
   bool has_octree_ = false;
+  bool tree_has_coverage_ = false;              // the octree in the renderer has per-leaf coverage
   std::shared_ptr<const Octree> pending_tree_;  // shown from the next point without a pass
   std::string octree_error_;
   RenderInputs applied_;  // what the renderer was last given (set_frame)

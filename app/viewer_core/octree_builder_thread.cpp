@@ -113,6 +113,7 @@ BuildResult OctreeBuilderThread::execute(const BuildRequest& r, uint64_t id) {
     BuildOptions options;
     options.resolution = r.resolution;
     options.fill = r.fill;
+    options.coverage = r.coverage;
     options.max_octree_mb = octree_budget_mb(r, memory_mb, *out.mesh);
     if (options.max_octree_mb < r.max_octree_mb)
       options.budget_note = "what --max-memory-mb leaves after the mesh";

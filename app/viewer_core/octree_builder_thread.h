@@ -22,6 +22,7 @@ struct BuildRequest {
   std::shared_ptr<const Mesh> mesh;  // ... else build from this one
   double resolution = 0.02;          // leaf edge, world units
   Fill fill = Fill::Shell;
+  bool coverage = false;  // also the per-leaf coverage (the physical medium's coverage density)
   double max_octree_mb = 4096;
   double max_memory_mb = 0;          // total budget for the mesh and the octree (0: the default)
   size_t max_wire_boxes = 4u << 20;  // cap for the wireframe's boxes (16 bytes each)

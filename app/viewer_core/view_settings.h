@@ -35,6 +35,7 @@ struct OctreeInfo {
   uint32_t depth = 0, nodes = 0, leaves = 0;
   size_t bytes = 0;
   double build_seconds = 0;
+  bool coverage = false;  // built with the per-leaf coverage
 };
 
 struct PanelInfo {

@@ -16,6 +16,7 @@ void ViewerModel::request_build(const std::string& model_path, const ViewSetting
   r.mesh = mesh_;
   r.resolution = settings.resolution;
   r.fill = settings.fill;
+  r.coverage = needs_coverage(settings.scene);
   r.max_octree_mb = max_octree_mb_;
   r.max_memory_mb = max_memory_mb_;
   builder_.start(std::move(r));
@@ -34,7 +35,7 @@ void ViewerModel::rebuild(const ViewSettings& settings) {
   // Nothing to do when the shown octree already has these settings (a click that changes
   // nothing); a running build for other settings is replaced by one for these.
   if (has_octree() && !builder_.busy() && settings.resolution == tree_info_.resolution &&
-      settings.fill == tree_info_.fill)
+      settings.fill == tree_info_.fill && (tree_info_.coverage || !needs_coverage(settings.scene)))
     return;
   // A model still loading is loaded with the new settings, not dropped for the old mesh.
   request_build(loading_path_, settings);
@@ -79,7 +80,8 @@ ViewerModel::Change ViewerModel::poll(ViewSettings& settings, OctreeSink& sink) 
                           tree.header.node_count,
                           tree.header.leaf_count,
                           tree.bytes(),
-                          tree.build_seconds};
+                          tree.build_seconds,
+                          !tree.coverage.empty()};
   wire_ = r->wire;
   model_lo_ = wire_->bounds_lo;
   model_hi_ = wire_->bounds_hi;

@@ -119,7 +119,8 @@ class CudaDevice {
     }
     const uint32_t pixels = film.width * film.height;
     for (uint32_t s = 0; s < spp; ++s)
-      for_each(pixels, RenderPassKernel{p, film, first + s, 1}, "render pass");
+      with_render_pass_kernel(p, film, first + s, 1,
+                              [&](const auto& kernel) { for_each(pixels, kernel, "render pass"); });
     return true;
   }
 

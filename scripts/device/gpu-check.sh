@@ -30,6 +30,7 @@ san=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2
 if [ -n "$san" ]; then
   step memcheck "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 64x48 --spp 4 --out "$out/sanitizer.png"
   step memcheck-cache "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --light-cache on --size 64x48 --spp 4 --out "$out/sanitizer-cache.png"
+  step memcheck-physical "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --scene assets/scenes/bunny-cloud.json --res 0.04 --size 64x48 --spp 4 --out "$out/sanitizer-physical.png"
   step racecheck "$san" --tool racecheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 32x24 --spp 2 --out "$out/racecheck.png"
 else
   summary+=("SKIP  compute-sanitizer not found")

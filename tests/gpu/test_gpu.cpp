@@ -237,6 +237,60 @@ TEST(GpuRender, BeautyAgreesFarUnderTheNoise) {
   }
 }
 
+// The physical medium (render/medium.h) on both backends: the bundled cloud scene, small, with
+// fewer bounces so the CPU side stays quick; optical depth and transmittance AOVs to rounding,
+// beauty far under the noise (same seed), for uniform and coverage density.
+RenderJob physical_job(Aov aov, Density density) {
+  RenderJob job;
+  load_scene_file(test::asset("scenes/bunny-cloud.json"), job);
+  job.build.resolution = 0.02;
+  job.scene.density = density;
+  job.build.coverage = needs_coverage(job.scene);
+  job.scene.max_volume_bounces = 64;
+  job.frame.width = 80;
+  job.frame.height = 60;
+  job.frame.aov = aov;
+  return job;
+}
+
+TEST(GpuRender, PhysicalAovsAgreeWithCpu) {
+  REQUIRE_GPU();
+  for (Density d : {Density::Uniform, Density::Coverage})
+    for (Aov aov : {Aov::OpticalDepth, Aov::Transmittance}) {
+      std::vector<float> cpu, gpu;
+      double dropped;
+      render_both(physical_job(aov, d), 4, cpu, gpu, dropped);
+      ASSERT_EQ(cpu.size(), gpu.size());
+      double worst = 0.0;
+      for (size_t i = 0; i < cpu.size(); ++i)
+        worst = std::max(
+            worst, double(std::fabs(cpu[i] - gpu[i])) / std::max(1e-6, double(std::fabs(cpu[i]))));
+      EXPECT_LT(worst, 1e-5) << "aov " << int(aov) << " density " << int(d);
+      EXPECT_EQ(dropped, 0.0);
+    }
+}
+
+TEST(GpuRender, PhysicalBeautyAgreesFarUnderTheNoise) {
+  REQUIRE_GPU();
+  for (Density d : {Density::Uniform, Density::Coverage}) {
+    const uint32_t spp = 32;
+    std::vector<float> cpu, gpu, cpu_other_seed, g2;
+    double dropped;
+    RenderJob job = physical_job(Aov::Beauty, d);
+    render_both(job, spp, cpu, gpu, dropped);
+    EXPECT_EQ(dropped, 0.0);
+    job.frame.seed = 4242;
+    render_both(job, spp, cpu_other_seed, g2, dropped);
+    const double diff = relative_mse(gpu, cpu);
+    const double noise = relative_mse(cpu_other_seed, cpu);
+    EXPECT_GT(noise, 0.0);
+    EXPECT_LT(diff, noise * 0.01) << "density " << int(d) << ": CPU-GPU relMSE " << diff
+                                  << ", noise " << noise;
+    std::printf("[ info     ] physical, density %d: CPU-GPU relMSE %.3g, seed-to-seed %.3g\n",
+                int(d), diff, noise);
+  }
+}
+
 // The defect once seen in the CUDA backend: with several samples looped inside one thread, about
 // 1 pixel in 200 of the shadow-ray image differed from the CPU (BENCHMARKS.md, "Consistency").
 // Every sample's value is compared here, bit for bit: looped against one sample a thread, each

@@ -42,6 +42,15 @@ frames_part() {
   # Same kernels, seed and camera: the viewer's image is the headless renderer's image.
   "$bin" render "${common[@]}" --out "$work/render.png" > /dev/null 2>&1 || fail "render failed"
   check $png same view.png render.png 1
+  # The physical medium in the viewer: the same image as the headless renderer's, and not the
+  # report model's.
+  local phys=(--medium physical --sigma-t 12 --albedo 0.9,0.9,0.9 --g 0.6 --max-volume-bounces 32)
+  xvfb "$bin" view "${common[@]}" "${phys[@]}" --frames 4 --screenshot "$work/view-phys.png" \
+    > /dev/null 2>&1 || fail "view --medium physical failed"
+  "$bin" render "${common[@]}" "${phys[@]}" --out "$work/render-phys.png" > /dev/null 2>&1 ||
+    fail "render --medium physical failed"
+  check $png same view-phys.png render-phys.png 1
+  check $png differ view.png view-phys.png 0.10
   # A frame shows its own pass: one frame after the model appears (its first pass, 1 spp), the
   # second frame's pass is on screen (2 spp, the headless image), not one pass behind.
   xvfb "$bin" view "${common[@]}" --frames 1 --screenshot "$work/one.png" > /dev/null 2>&1 ||

@@ -1036,8 +1036,11 @@ TEST(MeshLoadReliability, GzipBombRefused) {
   const std::string bomb = h + std::string(n, '\0');
   const std::string path = dir.write_gz("bomb.ply.gz", bomb);
   ASSERT_LT(fs::file_size(path), n / 200);
-  const auto t0 = std::chrono::steady_clock::now();
+  // Timed: the two refusals only, not the test's own compression of the files (which took over
+  // 3 s on a loaded 2-core machine and made this flaky).
+  auto t0 = std::chrono::steady_clock::now();
   EXPECT_LOAD_ERROR(path, "100:1");
+  double refusal_seconds = seconds_since(t0);
   // An unused element hiding the same zeros: the header claims little, the inflation is
   // stopped while reading.
   const std::string hidden =
@@ -1049,8 +1052,10 @@ TEST(MeshLoadReliability, GzipBombRefused) {
   body.append(reinterpret_cast<const char*>(&pad), 4);
   body.append(n, '\0');
   const std::string hidden_path = dir.write_gz("hidden.ply.gz", hidden + body);
+  t0 = std::chrono::steady_clock::now();
   EXPECT_LOAD_ERROR(hidden_path, "pad 0 of 1", "67108864", "more than the");
-  EXPECT_LT(seconds_since(t0), 3.0);
+  refusal_seconds += seconds_since(t0);
+  EXPECT_LT(refusal_seconds, 3.0);
 }
 
 TEST(MeshLoadReliability, MemoryBudget) {
