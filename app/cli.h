@@ -32,6 +32,7 @@ int run_render(const RenderFlags& f);
 struct ExportFlags {
   std::string model, fill = "shell", out;
   double res = 0.02, max_octree_mb = 4096, max_memory_mb = 0;
+  bool boundary = false;  // .obj only: the union's closed boundary instead of one box per leaf
   CLI::Option* o_mm = nullptr;
 };
 

@@ -1,4 +1,5 @@
-// `octocloud export-leaves`: every leaf box in world coordinates, as CSV or as an OBJ mesh.
+// `octocloud export-leaves`: every leaf box in world coordinates, as CSV or as an OBJ mesh, or
+// (--boundary, OBJ only) the closed outward boundary of the leaves' union (octree/leaf_boundary.h).
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -8,6 +9,7 @@
 #include "app/cli.h"
 #include "base/check.h"
 #include "base/file_extension.h"
+#include "octree/leaf_boundary.h"
 
 namespace oc {
 
@@ -20,12 +22,18 @@ void add_export_flags(CLI::App& cmd, ExportFlags& f) {
                           "memory budget for mesh and octree (MiB; default half the machine's)");
   cmd.add_option("--out", f.out, "output .csv (min_x,min_y,min_z,max_x,max_y,max_z) or .obj")
       ->required();
+  cmd.add_flag("--boundary", f.boundary,
+               "with .obj: only the faces between a filled and an empty leaf cell, outward, "
+               "vertices shared (a closed mesh of the leaves' union)");
 }
 
 int run_export(const ExportFlags& f) {
   const bool csv = has_extension(f.out, ".csv");
   const bool obj = has_extension(f.out, ".obj");
   if (!csv && !obj) throw Error(f.out + ": export-leaves writes .csv or .obj");
+  if (f.boundary && !obj)
+    throw Error(f.out +
+                ": --boundary writes a mesh: give an .obj output (a .csv lists leaf boxes)");
   if (!(f.max_octree_mb > 0.0) || !std::isfinite(f.max_octree_mb))
     throw Error("--max-octree-mb must be a positive number");
   BuildOptions opt;
@@ -38,6 +46,16 @@ int run_export(const ExportFlags& f) {
   const Mesh mesh = load_mesh(f.model, read_limits_for_budget(max_memory_mb));
   fit_octree_budget(opt, max_memory_mb, mesh_bytes(mesh), 0);
   const Octree tree = build_octree(mesh, opt);
+  if (f.boundary) {
+    const BoundaryMesh mesh = leaf_boundary(tree);
+    AtomicFile out(f.out);  // renamed into place only when complete; commit() reports write errors
+    write_boundary_obj(out.get(), mesh, tree.header, tree.header.leaf_count);
+    out.commit();
+    std::cerr << "exported the boundary of " << tree.header.leaf_count << " leaves (depth "
+              << tree.header.depth << "): " << mesh.vertices.size() << " vertices, "
+              << mesh.quads.size() << " quads, to " << f.out << "\n";
+    return 0;
+  }
   AtomicFile out(f.out);  // renamed into place only when complete
   if (obj)
     std::fprintf(out.get(), "# octocloud leaves: %u boxes, resolution %.17g\n",

@@ -113,6 +113,7 @@ expect_error "exposure overflow" "exposure" render --model "$bunny" --exposure 1
 expect_error "missing scene" "cannot open" render --scene "$tmp/none.json" --out "$tmp/a.png" "${small[@]}"
 expect_error "export bad res" "resolution" export-leaves --model "$bunny" --res 0 --out "$tmp/l.csv"
 expect_error "export bad ext" "csv|obj" export-leaves --model "$bunny" --res 0.1 --out "$tmp/l.txt"
+expect_error "export --boundary to csv" "boundary.*obj" export-leaves --model "$bunny" --res 0.1 --boundary --out "$tmp/l.csv"
 if ! "$bin" --version | grep -q "cuda: yes" || ! command -v nvidia-smi >/dev/null 2>&1; then
   expect_error "cuda without a device" "cuda" render --model "$bunny" --backend cuda --out "$tmp/a.png" --size 8x8 --spp 1
 fi
@@ -131,10 +132,14 @@ expect_ok "export to X.CSV" export-leaves --model "$bunny" --res 0.05 --out "$tm
 cp "$bunny" "$tmp/BUNNY.OBJ"
 expect_ok "model X.OBJ" render --model "$tmp/BUNNY.OBJ" --res 0.05 --out "$tmp/upper-model.png" "${small[@]}"
 expect_ok "export obj" export-leaves --model "$bunny" --res 0.05 --out "$tmp/leaves.obj"
+expect_ok "export boundary obj" export-leaves --model "$bunny" --res 0.05 --fill solid --boundary --out "$tmp/boundary.obj"
 check() {  # check "what" command...
   if "${@:2}"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $1"; fi
 }
 check "png written" test -s "$tmp/ok.png"
+# The boundary: quads only, every index within the vertices, each corner written once.
+check "boundary obj quads in range" awk '/^v /{v++; k=$2" "$3" "$4; if (k in seen) exit 1; seen[k]=1} /^f /{if (NF != 5) exit 1; for (i = 2; i <= 5; i++) if ($i < 1 || $i > v) exit 1; f++} END{exit !(v > 0 && f > 0)}' "$tmp/boundary.obj"
+check "boundary smaller than the boxes" test "$(grep -c '^f ' "$tmp/boundary.obj")" -lt "$(grep -c '^f ' "$tmp/leaves.obj")"
 check "png magic" bash -c "head -c 8 '$tmp/ok.png' | od -An -c | grep -q 'P   N   G'"
 check "pfm header" bash -c "head -n 2 '$tmp/ok.pfm' | tr '\n' ' ' | grep -q '^PF 40 30 '"
 check "pfm size" bash -c "[ \$(stat -c %s '$tmp/ok.pfm') -eq \$(( \$(head -n 3 '$tmp/ok.pfm' | wc -c) + 40 * 30 * 12 )) ]"
