@@ -47,13 +47,18 @@ int run_export(const ExportFlags& f) {
   fit_octree_budget(opt, max_memory_mb, mesh_bytes(mesh), 0);
   const Octree tree = build_octree(mesh, opt);
   if (f.boundary) {
-    const BoundaryMesh mesh = leaf_boundary(tree);
+    // What --max-memory-mb leaves after the mesh and the octree (nodes, codes, bricks).
+    const double used = double(mesh_bytes(mesh)) + double(tree.nodes.size() * sizeof(OctreeNode)) +
+                        double(tree.leaf_codes.size() * sizeof(uint64_t)) +
+                        double(tree.bricks.size() * sizeof(OctreeBrick));
+    const double left = max_memory_mb * 1048576.0 - used;
+    const BoundaryMesh boundary = leaf_boundary(tree, left > 0 ? uint64_t(left) : 0);
     AtomicFile out(f.out);  // renamed into place only when complete; commit() reports write errors
-    write_boundary_obj(out.get(), mesh, tree.header, tree.header.leaf_count);
+    write_boundary_obj(out.get(), boundary, tree.header, tree.header.leaf_count);
     out.commit();
     std::cerr << "exported the boundary of " << tree.header.leaf_count << " leaves (depth "
-              << tree.header.depth << "): " << mesh.vertices.size() << " vertices, "
-              << mesh.quads.size() << " quads, to " << f.out << "\n";
+              << tree.header.depth << "): " << boundary.vertices.size() << " vertices, "
+              << boundary.quads.size() << " quads, to " << f.out << "\n";
     return 0;
   }
   AtomicFile out(f.out);  // renamed into place only when complete

@@ -12,7 +12,8 @@
 //
 // Memory: the quads' corners are collected as 63-bit keys (x | y << 21 | z << 42, grid corner
 // coordinates), a copy sorted and deduplicated; a quad's vertex is found by binary search. Peak is
-// about 8 keys + 4 indices (80 bytes) per boundary quad, independent of the grid's size. Neighbours
+// about 8 keys + 4 indices (80 bytes) per boundary quad and 32 bytes a vertex, independent of the
+// grid's size. Neighbours
 // are found by binary search in the sorted leaf codes (no hash of the grid). Deterministic: the
 // vertices are in key order (z, then y, then x), the quads in leaf order (Morton), then -x, +x, -y,
 // +y, -z, +z.
@@ -39,10 +40,14 @@ inline uint64_t boundary_corner_key(uint32_t x, uint32_t y, uint32_t z) {
 }
 
 // `leaf_codes`: Morton codes of the filled cells (any order, duplicates allowed) of the grid of
-// 2^header.depth cells per axis. Throws oc::Error for a code outside the grid.
-BoundaryMesh leaf_boundary(const std::vector<uint64_t>& leaf_codes, const OctreeHeader& header);
-inline BoundaryMesh leaf_boundary(const Octree& tree) {
-  return leaf_boundary(tree.leaf_codes, tree.header);
+// 2^header.depth cells per axis. The quads are counted first: when the mesh would take more than
+// `max_bytes` (kBoundaryQuadBytes a quad, then 32 bytes a vertex once their number is known),
+// oc::Error is thrown before it is allocated. Throws oc::Error for a code outside the grid.
+constexpr uint64_t kBoundaryQuadBytes = 80;  // 4 keys, their sorted copy, 4 indices
+BoundaryMesh leaf_boundary(const std::vector<uint64_t>& leaf_codes, const OctreeHeader& header,
+                           uint64_t max_bytes = UINT64_MAX);
+inline BoundaryMesh leaf_boundary(const Octree& tree, uint64_t max_bytes = UINT64_MAX) {
+  return leaf_boundary(tree.leaf_codes, tree.header, max_bytes);
 }
 
 // OBJ text: a comment line, `v x y z` (%.17g) per vertex, `f a b c d` (1-based) per quad.

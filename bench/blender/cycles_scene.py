@@ -132,13 +132,16 @@ def node_material(name):
 
 def add_ground(g):
     # octocloud: the infinite Lambertian plane y = ground_y, lit from either side (the normal
-    # faces the incoming ray). Here: a plane of half-size 1e5 at z = ground_y, made of nested
-    # square rings (half-sizes 10, 100, ..., 1e5) so that every hit near the scene is computed
-    # from vertices of magnitude <= 10 (float positions good to ~1e-6, not the ~1e-2 of one
-    # 1e5-wide quad). Its edge is 1e5 away: from the camera (about 1 above the plane) it lies
-    # 1e-5 rad below the horizon, a hundredth of a pixel at these sizes.
+    # faces the incoming ray). Here: a plane of half-size 1e7 at z = ground_y, made of nested
+    # square rings (half-sizes 10, 100, ..., 1e7) so that every hit near the scene is computed
+    # from vertices of magnitude <= 10 (float positions good to ~1e-6, not the ~1 of one
+    # 1e7-wide quad). With the edge at 1e5, from the camera (about 1 above the plane) it lay
+    # 1e-5 rad below the horizon, a fifth of a percent of a pixel at 160x120, but at the horizon
+    # the octocloud image shows ground there and Cycles sky: a bias of relMSE ~5e-9 in the lit
+    # ground scene, as large as both renderers' noise at 1024 spp (measured,
+    # bench/results/blender-notes.md). Out to 1e7 it is 1e-7 rad, far below everything else.
     z = float(g["y"])
-    sizes = [10.0, 1e2, 1e3, 1e4, 1e5]
+    sizes = [10.0, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7]
     verts, faces = [], []
     corners = [(-1, -1), (1, -1), (1, 1), (-1, 1)]  # counter-clockwise seen from +z
     for s in sizes:
@@ -303,7 +306,7 @@ def add_camera(cam, width, height):
     cd.angle_y = math.radians(float(cam["fov_y_deg"]))
     cd.shift_x = cd.shift_y = 0.0
     cd.clip_start = 1e-4
-    cd.clip_end = 1e7
+    cd.clip_end = 1e9
     o = bpy.data.objects.new("camera", cd)
     bpy.context.scene.collection.objects.link(o)
     o.matrix_world = Matrix.Translation(to_bl(e)) @ R.to_4x4()

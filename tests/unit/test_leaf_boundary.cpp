@@ -230,6 +230,20 @@ TEST(LeafBoundary, CodeOutsideTheGridIsRefused) {
   EXPECT_THROW(leaf_boundary({morton_encode(4, 0, 0)}, grid_header(2, 0.25)), Error);
 }
 
+TEST(LeafBoundary, OverTheMemoryBudgetIsRefusedBeforeAllocating) {
+  const std::set<Cell> cells = {{0, 0, 0}, {1, 0, 0}};  // 10 quads, 12 vertices
+  const OctreeHeader h = grid_header(1, 0.5);
+  try {
+    leaf_boundary(codes_of(cells), h, 10 * kBoundaryQuadBytes - 1);
+    FAIL() << "no refusal";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("10 quads"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("memory budget"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(leaf_boundary(codes_of(cells), h, 10 * kBoundaryQuadBytes + 12 * 32 - 1), Error);
+  EXPECT_EQ(leaf_boundary(codes_of(cells), h, 10 * kBoundaryQuadBytes + 12 * 32).quads.size(), 10u);
+}
+
 class BunnyBoundary : public ::testing::TestWithParam<Fill> {};
 
 TEST_P(BunnyBoundary, ClosedWithTheLeavesVolume) {
