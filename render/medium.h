@@ -143,11 +143,11 @@ struct FreeFlightVisitor {
     if (!(t_out > t_in)) return true;
     const double rate = sigma(leaf) * chords.length;  // optical depth per unit of t
     const double dtau = rate * (t_out - t_in);
-    if (tau + dtau < target) {
+    if (tau + dtau < target || !(rate > 0.0)) {  // an empty leaf (coverage 0) never collides
       tau += dtau;
       return true;
     }
-    const double t = t_in + (target - tau) / rate;  // rate > 0 here: dtau >= target - tau >= 0
+    const double t = t_in + (target - tau) / rate;
     t_hit = fmin(fmax(t, t_in), t_out);
     return false;
   }

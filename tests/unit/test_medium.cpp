@@ -378,6 +378,26 @@ TEST(PhysicalMedium, NoNanOrInfAcrossSigmaAndGrazingRays) {
   }
 }
 
+// A free flight through a leaf of zero extinction never collides, even for a target optical depth
+// of exactly 0 (u = 0); through a full leaf that target collides at the entry.
+TEST(PhysicalMedium, FreeFlightThroughAnEmptyLeaf) {
+  const Case& one = cases()[5];  // one leaf
+  const Ray ray{Vec3(-3.0f, 0.01f, 0.02f), Vec3(1.0f, 0.0f, 0.0f)};
+  for (uint8_t q : {uint8_t(0), uint8_t(255)}) {
+    const uint8_t cov[1] = {q};
+    FreeFlightVisitor v{RayChords(one.tree.header, ray), LeafExtinction{5.0f, cov}, 0.0, INFINITY,
+                        0.0};
+    traverse(one.tree.view(), ray, 0.0f, INFINITY, v);
+    if (q == 0) {
+      EXPECT_EQ(v.t_hit, -1.0);
+    } else {
+      Vec3d lo, hi;
+      one.tree.leaf_box(0, lo, hi);
+      EXPECT_DOUBLE_EQ(v.t_hit, lo.x + 3.0);
+    }
+  }
+}
+
 TEST(PhysicalMedium, CoverageScalesEachLeafsExtinction) {
   const uint8_t cov[3] = {0, 128, 255};
   const LeafExtinction e{8.0f, cov};
