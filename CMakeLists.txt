@@ -71,7 +71,8 @@ oc_layer(oc_base base)
 oc_layer(oc_mesh mesh SOURCES mesh/input_limits.cpp mesh/mesh_load.cpp mesh/mesh_obj.cpp mesh/mesh_ply.cpp
          DEPS oc_base LINK ZLIB::ZLIB)
 # The sparse octree: voxelisation, solid fill, flattening, the parametric traversal.
-oc_layer(oc_octree octree SOURCES octree/bricks.cpp octree/build.cpp octree/resolution_budget.cpp octree/solid_fill.cpp
+oc_layer(oc_octree octree SOURCES octree/bricks.cpp octree/build.cpp octree/coverage.cpp
+         octree/resolution_budget.cpp octree/solid_fill.cpp
          DEPS oc_mesh LINK TBB::tbb)
 # Scene, camera, integrators, the renderer interface and the CPU backend.
 oc_layer(oc_render render SOURCES render/camera.cpp render/cpu_renderer.cpp render/film.cpp

@@ -1,6 +1,8 @@
 // Octree build figures (google benchmark): time, nodes, leaves and bytes for the full dragon at
-// r = 0.03, 0.015, 0.005 and the bunny at 0.02, shell and solid; and CPU samples per second for
-// the bunny scene. Run: build/bench/bench_build (needs scripts/fetch-assets.sh for the dragon).
+// r = 0.03, 0.015, 0.005 and the bunny at 0.02, shell and solid; the same with the per-leaf
+// coverage (".../coverage") for the bunny at 0.02, 0.01, 0.005 and the dragon at 0.004, beside
+// the plain builds; and CPU samples per second for the bunny scene. Run: build/bench/bench_build
+// (needs scripts/fetch-assets.sh for the dragon).
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -26,7 +28,8 @@ const oc::Mesh* mesh(const std::string& name) {
   return &cache.emplace(name, oc::load_mesh(asset(name))).first->second;
 }
 
-void build(benchmark::State& state, const std::string& model, double r, oc::Fill fill) {
+void build(benchmark::State& state, const std::string& model, double r, oc::Fill fill,
+           bool coverage) {
   const oc::Mesh* m = mesh(model);
   if (!m) {
     state.SkipWithError((model + " missing: run scripts/fetch-assets.sh").c_str());
@@ -35,6 +38,7 @@ void build(benchmark::State& state, const std::string& model, double r, oc::Fill
   oc::BuildOptions o;
   o.resolution = r;
   o.fill = fill;
+  o.coverage = coverage;
   oc::Octree t;
   for (auto _ : state) {
     t = oc::build_octree(*m, o);
@@ -44,6 +48,7 @@ void build(benchmark::State& state, const std::string& model, double r, oc::Fill
   state.counters["nodes"] = t.header.node_count;
   state.counters["leaves"] = t.header.leaf_count;
   state.counters["bytes"] = double(t.bytes());
+  if (coverage) state.counters["coverage_bytes"] = double(t.coverage_bytes());
 }
 
 void cpu_render(benchmark::State& state, oc::LightEstimator est) {
@@ -68,15 +73,31 @@ int main(int argc, char** argv) {
   using oc::Fill;
   for (Fill f : {Fill::Shell, Fill::Solid}) {
     const std::string fn = oc::fill_name(f);
-    benchmark::RegisterBenchmark(("build/bunny/0.02/" + fn).c_str(), build, "bunny.obj", 0.02, f)
+    benchmark::RegisterBenchmark(("build/bunny/0.02/" + fn).c_str(), build, "bunny.obj", 0.02, f,
+                                 false)
         ->Unit(benchmark::kMillisecond);
     for (double r : {0.03, 0.015, 0.005})
       benchmark::RegisterBenchmark(
           ("build/dragon/" + std::to_string(r).substr(0, 5) + "/" + fn).c_str(), build,
-          "dragon_vrip.ply.gz", r, f)
+          "dragon_vrip.ply.gz", r, f, false)
           ->Unit(benchmark::kMillisecond)
           ->MinTime(1.0);
   }
+  // Coverage beside the plain build of the same tree.
+  for (Fill f : {Fill::Shell, Fill::Solid})
+    for (bool cov : {false, true}) {
+      const std::string suffix = std::string("/") + oc::fill_name(f) + (cov ? "/coverage" : "");
+      for (double r : {0.02, 0.01, 0.005}) {
+        if (!cov && r == 0.02) continue;  // registered above
+        benchmark::RegisterBenchmark(
+            ("build/bunny/" + std::to_string(r).substr(0, 5) + suffix).c_str(), build, "bunny.obj",
+            r, f, cov)
+            ->Unit(benchmark::kMillisecond);
+      }
+      benchmark::RegisterBenchmark(("build/dragon/0.004" + suffix).c_str(), build,
+                                   "dragon_vrip.ply.gz", 0.004, f, cov)
+          ->Unit(benchmark::kMillisecond);
+    }
   benchmark::RegisterBenchmark("cpu_render/bunny/256x256/shadow", cpu_render,
                                oc::LightEstimator::ShadowRays)
       ->Unit(benchmark::kMillisecond)

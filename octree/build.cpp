@@ -148,8 +148,50 @@ void voxelize_triangle(const Vec3d& a, const Vec3d& b, const Vec3d& c, uint32_t 
   }
 }
 
+// Peak scratch of leaf_coverage (octree/coverage.cpp) in bytes, for `leaves` leaves at leaf edge r
+// (world units): per leaf 16 bytes of votes, 1 visited and 8 of column order; a column index over
+// the model's box (4 bytes a leaf column, the largest face of the box); the triangles of each row
+// of leaf columns (4 bytes a row a triangle reaches); the crossings of the rows in flight
+// (16 bytes each, one per sub-cell column centre inside a projected triangle, about its projected
+// area in sub-cells; allow 16 rows in flight, twice while a row's vector grows).
+double coverage_scratch_bytes(const NormalizedMesh& mesh, double r, double leaves) {
+  Vec3d projected(0.0);  // twice the projected area on the plane normal to each axis, world units
+  Vec3d lo(INFINITY), hi(-INFINITY);
+  double row_spans = 0.0;
+  for (const auto& t : *mesh.triangles) {
+    const Vec3d a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
+    const Vec3d n = cross(b - a, c - a);
+    projected = projected + Vec3d(std::fabs(n.x), std::fabs(n.y), std::fabs(n.z));
+    row_spans += max_component(vmax(a, vmax(b, c)) - vmin(a, vmin(b, c))) / r + 2.0;
+    lo = vmin(lo, vmin(a, vmin(b, c)));
+    hi = vmax(hi, vmax(a, vmax(b, c)));
+  }
+  const Vec3d box_cells = (hi - lo) * (1.0 / r) + Vec3d(2.0);
+  const double face = max_component(
+      Vec3d(box_cells.x * box_cells.y, box_cells.y * box_cells.z, box_cells.z * box_cells.x));
+  const double per_area = std::pow(double(kCoverageSubdivisions) / r, 2.0);  // sub-cells a unit
+  const double crossings = 0.5 * max_component(projected) * per_area;
+  const double rows = max_component(box_cells);
+  return leaves * (16.0 + 1.0 + 8.0) + face * 4.0 + row_spans * 4.0 +
+         crossings * 16.0 * 2.0 * std::min(1.0, 16.0 / rows);
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The bricks, then (when asked for) the coverage of the finished leaves, progress in [0.5, 1].
+void finish_octree(Octree& tree, const NormalizedMesh& nm, const BuildOptions& opt,
+                   std::chrono::steady_clock::time_point t_start) {
+  build_bricks(tree);
+  if (opt.progress) opt.progress(opt.coverage ? 0.5f : 1.0f);
+  if (opt.coverage) {
+    std::function<void(float)> progress;
+    if (opt.progress) progress = [&](float f) { opt.progress(0.5f + 0.5f * f); };
+    tree.coverage =
+        leaf_coverage(nm, leaf_grid(tree.header), tree.leaf_codes, opt.cancel, progress);
+  }
+  tree.build_seconds = seconds_since(t_start);
 }
 
 }  // namespace
@@ -250,11 +292,13 @@ OctreeEstimate estimate_octree(const NormalizedMesh& mesh, const BuildOptions& o
     leaves = std::min(leaves + box, grid);
     scratch += box * (1.0 + 8.0);  // vote grid (1 byte a cell) and interior codes
   }
-  // Finished octree: nodes (at most one per leaf), leaf codes, and a float per leaf of light cache.
-  // Saturate: a double beyond 2^64 does not convert to uint64_t.
+  if (opt.coverage) scratch += coverage_scratch_bytes(mesh, r, leaves);
+  // Finished octree: nodes (at most one per leaf), leaf codes, and a float per leaf of light cache;
+  // with coverage, a byte per leaf more. Saturate: a double beyond 2^64 does not convert to
+  // uint64_t.
   auto saturate = [](double v) { return v >= 1.8e19 ? UINT64_MAX : uint64_t(v); };
   e.leaves = saturate(leaves);
-  e.bytes = saturate(scratch + leaves * (8.0 + 8.0 + 4.0));
+  e.bytes = saturate(scratch + leaves * (8.0 + 8.0 + 4.0 + (opt.coverage ? 1.0 : 0.0)));
   return e;
 }
 
@@ -272,7 +316,8 @@ Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
       << format_mib(double(est.bytes)) << " (~" << est.leaves << " leaves, depth " << depth
       << "), over the octree memory budget of " << format_mib(budget);
     if (!opt.budget_note.empty()) s << " (" << opt.budget_note << ")";
-    const double finest = finest_resolution_within_budget(nm, opt.fill, opt.max_octree_mb);
+    const double finest =
+        finest_resolution_within_budget(nm, opt.fill, opt.max_octree_mb, opt.coverage);
     BuildOptions at_finest = opt;
     at_finest.resolution = finest;
     if (double(estimate_octree(nm, at_finest).bytes) <= budget)
@@ -300,6 +345,12 @@ Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
   std::vector<Vec3d> local(nm.positions.size());
   for (size_t i = 0; i < local.size(); ++i) local[i] = (nm.positions[i] - h.root_min) * inv_res;
 
+  // Progress: the leaves and nodes take [0, 1], or [0, 0.5] when the coverage follows.
+  const float share = opt.coverage ? 0.5f : 1.0f;
+  auto report = [&](float f) {
+    if (opt.progress) opt.progress(share * f);
+  };
+
   // 1. Shell: every cell a triangle overlaps.
   const auto& tris = mesh.triangles;
   tbb::enumerable_thread_specific<std::vector<uint64_t>> per_thread;
@@ -319,8 +370,7 @@ Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
                       const uint64_t added = out.size() - before;
                       if (emitted.fetch_add(added) + added > max_codes)
                         throw Error("octree build exceeded the memory budget (--max-octree-mb)");
-                      if (opt.progress)
-                        opt.progress(0.8f * float(done += range.size()) / float(tris.size()));
+                      report(0.8f * float(done += range.size()) / float(tris.size()));
                     });
   std::vector<uint64_t> codes;
   codes.reserve(emitted.load());
@@ -340,14 +390,13 @@ Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
   codes.shrink_to_fit();
   if (codes.empty()) throw Error(mesh.source + ": no leaf cells (empty mesh?)");
   if (codes.size() > 0xffffffffull) throw Error("too many leaves for 32-bit indices");
-  if (opt.progress) opt.progress(0.9f);
+  report(0.9f);
 
   // 3. Levels bottom-up: level[depth] are the leaves, level[l] the parents of level[l+1].
   h.leaf_count = uint32_t(codes.size());
   if (depth == 0) {
     tree.leaf_codes = std::move(codes);
-    build_bricks(tree);
-    tree.build_seconds = seconds_since(t_start);
+    finish_octree(tree, nm, opt, t_start);
     return tree;
   }
   std::vector<std::vector<uint64_t>> level(depth + 1);
@@ -384,9 +433,8 @@ Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
   }
   h.node_count = uint32_t(total);
   tree.leaf_codes = std::move(level[depth]);
-  build_bricks(tree);
-  tree.build_seconds = seconds_since(t_start);
-  if (opt.progress) opt.progress(1.0f);
+  std::vector<std::vector<uint64_t>>().swap(level);
+  finish_octree(tree, nm, opt, t_start);
   return tree;
 }
 

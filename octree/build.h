@@ -14,6 +14,8 @@ namespace oc {
 struct BuildOptions {
   double resolution = 0.02;  // leaf edge in normalised model units (largest side = 1)
   Fill fill = Fill::Shell;
+  // Also fill Octree::coverage, the fraction of each leaf inside the solid (leaf_coverage below).
+  bool coverage = false;
   double max_octree_mb = 4096;  // refuse before allocating when the estimate is larger
   // Which flag set that budget, for the refusal's message ("" : --max-octree-mb).
   std::string budget_note;
@@ -65,5 +67,27 @@ LeafGrid leaf_grid(const OctreeHeader& header);
 // axes with a majority vote (robust to small holes in open meshes). Host memory.
 std::vector<uint64_t> interior_cells(const NormalizedMesh& mesh, const LeafGrid& grid,
                                      const std::atomic<bool>* cancel);
+
+// Sub-cells per leaf edge for the coverage (k; k^3 = 64 samples a leaf).
+constexpr uint32_t kCoverageSubdivisions = 4;
+
+// Coverage of each leaf (leaf_codes[i], Morton codes of leaf cells, any set of cells), the rule a
+// GPU builder must follow to match it byte for byte:
+//  - Samples: leaf cell (x, y, z) (cell units: it spans [x, x + 1] relative to the root's minimum
+//    corner, leaf_grid) has 64 samples at (x + (a + 0.5) / 4, y + (b + 0.5) / 4, z + (c + 0.5) / 4)
+//    for a, b, c in 0..3, i.e. sample (4x + a, ...) + 0.5 of the lattice subdivided 4 times;
+//    vertices go to that lattice as ((p - root_min) * (1 / resolution)) * 4 in doubles.
+//  - Inside: the solid fill's rule on that lattice (octree/column_parity.h): along each axis the
+//    column through the sample, its crossings with the triangles by the top-left rule on the
+//    projection and barycentric depth; inside by that axis when strictly between crossings 2m and
+//    2m + 1 of the sorted list; a column with an odd crossing count abstains; inside when
+//    2 * (inside votes) > (non-abstaining axes) > 0.
+//  - Value: count = inside samples (0..64), q = floor((255 * count + 32) / 64) (round half up:
+//    count 32 gives 128), so q / 255 is the fraction of the leaf inside the solid.
+// Host memory; throws oc::Error when cancelled; progress gets the fraction done, 0..1.
+std::vector<uint8_t> leaf_coverage(const NormalizedMesh& mesh, const LeafGrid& grid,
+                                   const std::vector<uint64_t>& leaf_codes,
+                                   const std::atomic<bool>* cancel,
+                                   const std::function<void(float)>& progress);
 
 }  // namespace oc

@@ -72,6 +72,11 @@ struct Octree {
   std::vector<OctreeNode> nodes;     // host memory, uploaded to the device in one copy
   std::vector<uint64_t> leaf_codes;  // Morton code of each leaf (leaf i), cell coordinates
   std::vector<OctreeBrick> bricks;   // from nodes and leaf codes by build_bricks()
+  // Fraction of leaf i inside the mesh's solid, coverage[i] / 255 (leaf order, as leaf_codes),
+  // from 4 x 4 x 4 sub-cell inside tests (oc::leaf_coverage, octree/build.h, states the exact
+  // rule). Host memory, its own array beside the 8-byte nodes (which stay as they are); empty
+  // unless BuildOptions::coverage asked for it. Not counted in bytes(): see coverage_bytes().
+  std::vector<uint8_t> coverage;
   uint32_t brick_base = 0;
   double build_seconds = 0.0;
   // Normalisation applied to the mesh: world = (file - file_center) * scale.
@@ -79,7 +84,8 @@ struct Octree {
   double scale = 1.0;
 
   OctreeView view() const { return OctreeView{header, nodes.data(), bricks.data(), brick_base}; }
-  size_t bytes() const { return nodes.size() * sizeof(OctreeNode); }
+  size_t bytes() const { return nodes.size() * sizeof(OctreeNode); }           // the node array
+  size_t coverage_bytes() const { return coverage.size() * sizeof(uint8_t); }  // 0 when not built
   // What the traversal reads (and the renderers upload): nodes above the bricks, and the bricks.
   size_t traversal_bytes() const {
     return size_t(brick_base) * sizeof(OctreeNode) + bricks.size() * sizeof(OctreeBrick);
