@@ -137,14 +137,14 @@ struct ColumnLeaves {
 // (leaf coordinate cu along u, rows row0 ..), as one list per row (compressed rows).
 struct RowTriangles {
   int64_t row0 = 0;
-  std::vector<uint32_t> start;  // per row, count() + 1
+  std::vector<size_t> start;  // per row, count() + 1
   std::vector<uint32_t> tri;
 
   RowTriangles(const Lattice& lat, const std::vector<std::array<uint32_t, 3>>& tris, int u) {
     row0 = lat.lo[u] / K;
     start.assign(size_t(lat.hi[u] / K - row0 + 2), 0);
     for (int pass = 0; pass < 2; ++pass) {
-      std::vector<uint32_t> next(start.begin(), start.end() - 1);
+      std::vector<size_t> next(start.begin(), start.end() - 1);
       for (size_t t = 0; t < tris.size(); ++t) {
         int64_t i0, i1;
         centre_range(lat, tris[t], u, i0, i1);
@@ -308,7 +308,7 @@ struct AxisPass {
       const int64_t cu = rows.row0 + int64_t(g);
       Scratch& sc = scratch.local();
       sc.crossings.clear();
-      for (uint32_t i = rows.start[g]; i < rows.start[g + 1]; ++i)
+      for (size_t i = rows.start[g]; i < rows.start[g + 1]; ++i)
         triangle_crossings(lat, tris[rows.tri[i]], w, std::max(cu * K, lat.lo[u]),
                            std::min(cu * K + K - 1, lat.hi[u]), sc.crossings);
       std::sort(sc.crossings.begin(), sc.crossings.end());  // equal crossings are identical

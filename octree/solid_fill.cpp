@@ -24,38 +24,50 @@ inline double edge_function(const double* pa, const double* pb, double pu, doubl
   return (pb[0] - pa[0]) * (pv - pa[1]) - (pb[1] - pa[1]) * (pu - pa[0]);
 }
 
-// Point inside a projected triangle with the top-left rule. p[i] are (u, v) of the vertices,
-// id[i] their mesh indices.
-inline bool inside_2d(const double p[3][2], const uint32_t id[3], double pu, double pv, double& b0,
-                      double& b1, double& b2) {
-  double e[3];
-  bool owns[3];
+// A projected triangle, set up once for point tests with the top-left rule: p[i] are (u, v) of
+// the vertices, id[i] their mesh indices.
+struct Projected {
+  const double* from[3];  // edge k's canonical end points (lower mesh index first)
+  const double* to[3];
+  bool forward[3];  // the triangle walks edge k (k -> k + 1) in canonical direction
+  bool own[3];      // edge k owns the points on it (top-left rule, for this orientation)
+  double area;      // signed, twice the projected area
+};
+
+// False for a zero-area projection (no column crosses it).
+inline bool project(const double p[3][2], const uint32_t id[3], Projected& t) {
+  // Orientation from the signed area.
+  t.area = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
+  if (t.area == 0.0) return false;
   for (int k = 0; k < 3; ++k) {
     const int i = k, j = (k + 1) % 3;
-    const bool forward = id[i] < id[j];
-    const double* a = forward ? p[i] : p[j];
-    const double* b = forward ? p[j] : p[i];
-    const double f = edge_function(a, b, pu, pv);
-    e[k] = forward ? f : -f;
-    // Direction of the edge as the triangle walks it (i -> j).
+    t.forward[k] = id[i] < id[j];
+    t.from[k] = t.forward[k] ? p[i] : p[j];
+    t.to[k] = t.forward[k] ? p[j] : p[i];
+    // Direction of the edge as the triangle walks it (i -> j); for a clockwise triangle the walk
+    // direction flips, and so does ownership.
     const double du = p[j][0] - p[i][0], dv = p[j][1] - p[i][1];
-    owns[k] = dv > 0.0 || (dv == 0.0 && du < 0.0);
+    const bool owns = dv > 0.0 || (dv == 0.0 && du < 0.0);
+    t.own[k] = t.area > 0.0 ? owns : !owns;
   }
-  // Orientation from the signed area (computed once per triangle, same for every column).
-  const double area =
-      (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
-  if (area == 0.0) return false;
-  const double s = area > 0.0 ? 1.0 : -1.0;
+  return true;
+}
+
+// Point (pu, pv) inside the projected triangle, with its barycentric weights.
+inline bool inside_2d(const Projected& t, double pu, double pv, double& b0, double& b1,
+                      double& b2) {
+  double e[3];
+  const double s = t.area > 0.0 ? 1.0 : -1.0;
   for (int k = 0; k < 3; ++k) {
+    const double f = edge_function(t.from[k], t.to[k], pu, pv);
+    e[k] = t.forward[k] ? f : -f;
     const double ek = e[k] * s;
-    // For a clockwise triangle the walk direction flips, and so does ownership.
-    const bool own = area > 0.0 ? owns[k] : !owns[k];
-    if (ek < 0.0 || (ek == 0.0 && !own)) return false;
+    if (ek < 0.0 || (ek == 0.0 && !t.own[k])) return false;
   }
   // Barycentric weights of the vertex opposite each edge.
-  b0 = e[1] / area;
-  b1 = e[2] / area;
-  b2 = e[0] / area;
+  b0 = e[1] / t.area;
+  b1 = e[2] / t.area;
+  b2 = e[0] / t.area;
   return true;
 }
 
@@ -85,10 +97,12 @@ void triangle_crossings(const Lattice& lat, const std::array<uint32_t, 3>& tri, 
   centre_range(lat, tri, v, j0, j1);
   i0 = std::max(i0, iu_lo);
   i1 = std::min(i1, iu_hi);
+  Projected t;
+  if (i0 > i1 || j0 > j1 || !project(q, id, t)) return;
   for (int64_t i = i0; i <= i1; ++i)
     for (int64_t j = j0; j <= j1; ++j) {
       double l0, l1, l2;
-      if (!inside_2d(q, id, i + 0.5, j + 0.5, l0, l1, l2)) continue;
+      if (!inside_2d(t, i + 0.5, j + 0.5, l0, l1, l2)) continue;
       out.push_back({lat.column(w, i, j), l0 * qw[0] + l1 * qw[1] + l2 * qw[2]});
     }
 }

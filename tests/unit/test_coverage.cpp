@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 
@@ -139,7 +140,9 @@ TEST(Coverage, SphereVolumeAndFullInterior) {
     const Octree shell = build_octree(sphere, cov_opts(r, Fill::Shell));
     double sum = 0.0;
     for (uint8_t q : solid.coverage) sum += q / 255.0 * r * r * r;
-    EXPECT_NEAR(sum / volume, 1.0, 0.02) << "r " << r << ": " << sum << " vs " << volume;
+    EXPECT_NEAR(sum / volume, 1.0, 0.01) << "r " << r << ": " << sum << " vs " << volume;
+    std::printf("sphere r %.2f: sum of coverage r^3 %.5f, mesh volume %.5f (%+.3f%%)\n", r, sum,
+                volume, 100.0 * (sum / volume - 1.0));
     // Shell leaves: the same values as in the solid tree (coverage does not depend on the fill),
     // some partial; every other solid leaf is interior and fully inside.
     std::map<uint64_t, int> shell_q;
