@@ -83,20 +83,23 @@ int main(int argc, char** argv) {
           ->Unit(benchmark::kMillisecond)
           ->MinTime(1.0);
   }
-  // Coverage beside the plain build of the same tree.
+  // Coverage beside the plain build of the same tree; CPU time of the whole process (all threads).
   for (Fill f : {Fill::Shell, Fill::Solid})
     for (bool cov : {false, true}) {
-      const std::string suffix = std::string("/") + oc::fill_name(f) + (cov ? "/coverage" : "");
-      for (double r : {0.02, 0.01, 0.005}) {
-        if (!cov && r == 0.02) continue;  // registered above
+      const std::string suffix =
+          std::string("/") + oc::fill_name(f) + (cov ? "/coverage" : "/plain");
+      for (double r : {0.02, 0.01, 0.005})
         benchmark::RegisterBenchmark(
             ("build/bunny/" + std::to_string(r).substr(0, 5) + suffix).c_str(), build, "bunny.obj",
             r, f, cov)
-            ->Unit(benchmark::kMillisecond);
-      }
+            ->Unit(benchmark::kMillisecond)
+            ->MeasureProcessCPUTime()
+            ->UseRealTime();
       benchmark::RegisterBenchmark(("build/dragon/0.004" + suffix).c_str(), build,
                                    "dragon_vrip.ply.gz", 0.004, f, cov)
-          ->Unit(benchmark::kMillisecond);
+          ->Unit(benchmark::kMillisecond)
+          ->MeasureProcessCPUTime()
+          ->UseRealTime();
     }
   benchmark::RegisterBenchmark("cpu_render/bunny/256x256/shadow", cpu_render,
                                oc::LightEstimator::ShadowRays)

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 
 #include "base/check.h"
 #include "octree/build.h"
@@ -33,8 +34,10 @@ static_assert(K * K * K == 64, "a leaf's sub-cells fill one 64-bit mask");
 //    says, 1 inside only if z says inside, 2 inside unless z says outside, 3 inside whatever z
 //    says;
 //  - after z: a = inside by the majority (majority_inside), b = 0.
+// No initial value: the x pass (apply_axis with w = 0) sets every leaf's, first touching the
+// memory in parallel.
 struct LeafVotes {
-  uint64_t a = 0, b = 0;
+  uint64_t a, b;
 };
 
 // One axis's result for a leaf's sub-cells: `in` inside by axis w, `ab` abstaining (disjoint;
@@ -59,7 +62,7 @@ constexpr void apply_axis(LeafVotes& v, int w, uint64_t in, uint64_t ab) {
 // The state machine equals majority_inside for every outcome of the three axes.
 constexpr bool state_machine_matches() {
   for (int code = 0; code < 27; ++code) {
-    LeafVotes v;
+    LeafVotes v{0, 0};
     int inside = 0, valid = 0;
     for (int w = 0, c = code; w < 3; ++w, c /= 3) {
       const int outcome = c % 3;  // 0 outside, 1 inside, 2 abstains
@@ -96,17 +99,14 @@ struct ColumnLeaves {
   std::vector<uint32_t> start;                   // per column (u major), n_u * n_v + 1
   std::vector<uint32_t> lw, leaf;                // per entry: L_w and the leaf index
 
-  void build(const std::vector<uint64_t>& codes, int w) {
+  // box_lo, box_hi: the leaves' cell box (inclusive), the same for every axis.
+  void build(const std::vector<uint64_t>& codes, int w, const uint32_t box_lo[3],
+             const uint32_t box_hi[3]) {
     const int u = (w + 1) % 3, v = (w + 2) % 3;
     auto cell = [&](size_t i, uint32_t c[3]) { morton_decode(codes[i], c[0], c[1], c[2]); };
-    uint32_t lo[2] = {UINT32_MAX, UINT32_MAX}, hi[2] = {0, 0}, c[3];
-    for (size_t i = 0; i < codes.size(); ++i) {
-      cell(i, c);
-      lo[0] = std::min(lo[0], c[u]), hi[0] = std::max(hi[0], c[u]);
-      lo[1] = std::min(lo[1], c[v]), hi[1] = std::max(hi[1], c[v]);
-    }
-    lo_u = lo[0], lo_v = lo[1];
-    n_u = int64_t(hi[0]) - lo_u + 1, n_v = int64_t(hi[1]) - lo_v + 1;
+    uint32_t c[3];
+    lo_u = box_lo[u], lo_v = box_lo[v];
+    n_u = int64_t(box_hi[u]) - lo_u + 1, n_v = int64_t(box_hi[v]) - lo_v + 1;
     start.assign(size_t(n_u * n_v) + 1, 0);
     for (size_t i = 0; i < codes.size(); ++i) {
       cell(i, c);
@@ -185,7 +185,7 @@ struct AxisPass {
   const std::vector<std::array<uint32_t, 3>>& tris;
   int w;
   const ColumnLeaves& leaves;
-  std::vector<LeafVotes>& votes;
+  LeafVotes* votes;
   std::vector<uint8_t>& visited;  // per leaf: apply_axis done for this axis
 
   int64_t iu_of(const Crossing& c) const {
@@ -330,15 +330,23 @@ std::vector<uint8_t> leaf_coverage(const NormalizedMesh& mesh, const LeafGrid& g
                                    const std::function<void(float)>& progress) {
   OC_CHECK(leaf_codes.size() < 0xffffffffull);
   const Lattice lat = make_lattice(mesh, grid, kCoverageSubdivisions);
-  std::vector<LeafVotes> votes(leaf_codes.size());
+  // Leaf cell box: Morton order puts the extremes of each coordinate anywhere, so look at all.
+  uint32_t box_lo[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, box_hi[3] = {0, 0, 0};
+  for (uint64_t code : leaf_codes) {
+    uint32_t c[3];
+    morton_decode(code, c[0], c[1], c[2]);
+    for (int k = 0; k < 3; ++k)
+      box_lo[k] = std::min(box_lo[k], c[k]), box_hi[k] = std::max(box_hi[k], c[k]);
+  }
+  std::unique_ptr<LeafVotes[]> votes(new LeafVotes[leaf_codes.size()]);
   std::vector<uint8_t> visited(leaf_codes.size());
   ColumnLeaves leaves;
   for (int w = 0; w < 3; ++w) {
-    leaves.build(leaf_codes, w);
+    leaves.build(leaf_codes, w, box_lo, box_hi);
     std::fill(visited.begin(), visited.end(), uint8_t(0));
-    AxisPass{lat, *mesh.triangles, w, leaves, votes, visited}.run(cancel);
+    AxisPass{lat, *mesh.triangles, w, leaves, votes.get(), visited}.run(cancel);
     // Leaves in leaf columns without crossings: outside by this axis.
-    tbb::parallel_for(size_t(0), votes.size(), [&](size_t i) {
+    tbb::parallel_for(size_t(0), leaf_codes.size(), [&](size_t i) {
       if (!visited[i]) apply_axis(votes[i], w, 0, 0);
     });
     if (progress) progress(float(w + 1) / 3.0f);
