@@ -14,7 +14,8 @@ namespace oc {
 struct BuildOptions {
   double resolution = 0.02;  // leaf edge in normalised model units (largest side = 1)
   Fill fill = Fill::Shell;
-  // Also fill Octree::coverage, the fraction of each leaf inside the solid (leaf_coverage below).
+  // Also fill Octree::coverage, the fraction of each leaf inside the solid (leaf_coverage below),
+  // for the physical medium's coverage density.
   bool coverage = false;
   double max_octree_mb = 4096;  // refuse before allocating when the estimate is larger
   // Which flag set that budget, for the refusal's message ("" : --max-octree-mb).

@@ -1,5 +1,6 @@
 // The per-sample path tracer, written once for the CPU and the CUDA backend (docs/method.md,
-// sections 3 and 4): front-to-back compositing of the octree's leaves (equations 5-9), a
+// sections 3, 4 and 7): the report's front-to-back compositing of the octree's leaves
+// (equations 5-9) or the physical medium (render/medium.h), a
 // Lambertian ground, an optional glass or mirror sphere, a point light sampled on its sphere,
 // a constant sky, at most max_bounces bounces with Russian roulette, and the transmittance
 // threshold. No recursion and no virtual calls.
@@ -12,6 +13,7 @@
 #include "base/rng.h"
 #include "octree/traversal.h"
 #include "render/camera.h"
+#include "render/medium.h"
 #include "render/scene.h"
 
 namespace oc {
@@ -20,6 +22,7 @@ namespace oc {
 struct RenderParams {
   OctreeView tree;
   const float* light_cache = nullptr;  // per leaf: mean transmittance to the light (or null)
+  const uint8_t* coverage = nullptr;   // per leaf: q / 255 inside the solid (Density::Coverage)
   Scene scene;
   CameraFrame camera;
   uint32_t seed = 1;
@@ -76,6 +79,11 @@ struct TransmittanceVisitor {
   }
 };
 
+OC_HD OC_INLINE LeafExtinction leaf_extinction(const RenderParams& p) {
+  return LeafExtinction{p.scene.sigma_t,
+                        p.scene.density == Density::Coverage ? p.coverage : nullptr};
+}
+
 // Transmittance from point x to point y through the cloud (and 0 if the sphere or the ground
 // blocks the segment).
 // OC_SHADOW_TRAVERSAL_NOINLINE (defined only by one diagnostic variant of the GPU tests,
@@ -86,15 +94,33 @@ struct TransmittanceVisitor {
 #else
 #define OC_SHADOW_LINKAGE inline
 #endif
-OC_HD OC_SHADOW_LINKAGE float shadow_transmittance(const RenderParams& p, const Vec3& x,
-                                                   const Vec3& y, uint32_t skip_leaf) {
+// The cloud's model is a template parameter (one compiled path per model, so the report's kernel
+// carries none of the physical medium's registers); the functions without it dispatch on
+// p.scene.model.
+template <CloudModel M>
+OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, const Vec3& x,
+                                                       const Vec3& y, uint32_t skip_leaf) {
   const Scene& s = p.scene;
   const Ray ray{x, y - x};
   if (s.sphere && hit_sphere(s, ray, kRayEpsilon, 1.0f) > 0.0f) return 0.0f;
   if (s.ground && ((x.y - s.ground_y) * (y.y - s.ground_y) < 0.0f)) return 0.0f;
-  TransmittanceVisitor v{1.0f - s.alpha, s.threshold, skip_leaf};
-  traverse(p.tree, ray, 0.0f, 1.0f, v);
-  return v.transmittance;
+  if constexpr (M == CloudModel::Physical) {
+    OpticalDepthVisitor v{RayChords(p.tree.header, ray), leaf_extinction(p), 0.0, 1.0,
+                          tau_cutoff(s.threshold)};
+    traverse(p.tree, ray, 0.0f, 1.0f, v);
+    return v.tau < v.tau_stop ? transmittance_of(v.tau) : 0.0f;
+  } else {
+    TransmittanceVisitor v{1.0f - s.alpha, s.threshold, skip_leaf};
+    traverse(p.tree, ray, 0.0f, 1.0f, v);
+    return v.transmittance;
+  }
+}
+
+OC_HD inline float shadow_transmittance(const RenderParams& p, const Vec3& x, const Vec3& y,
+                                        uint32_t skip_leaf) {
+  return p.scene.model == CloudModel::Physical
+             ? shadow_transmittance_for<CloudModel::Physical>(p, x, y, skip_leaf)
+             : shadow_transmittance_for<CloudModel::Report>(p, x, y, skip_leaf);
 }
 
 // Front-to-back compositing of voxels lit by the point light (equations 7 and 8).
@@ -115,7 +141,8 @@ struct CompositeVisitor {
       const Vec3 x = leaf_center(p->tree.header, cell);
       const Vec3 y = sample_light(s, *rng);
       const Vec3 to_light = y - x;
-      arrival = shadow_transmittance(*p, x, y, leaf) / dot(to_light, to_light);
+      arrival =
+          shadow_transmittance_for<CloudModel::Report>(*p, x, y, leaf) / dot(to_light, to_light);
     }
     const Vec3 c = s.cloud_albedo * s.light_intensity * arrival;
     radiance += c * (transmittance * s.alpha);
@@ -173,7 +200,8 @@ struct PathState {
   Vec3 beta;      // path throughput
   Vec3 radiance;  // radiance gathered so far
   Rng rng;
-  uint32_t bounce;
+  uint32_t bounce;          // surface interactions so far
+  uint32_t volume_bounces;  // scattering events in the physical medium so far
   bool alive;
 };
 
@@ -190,19 +218,69 @@ OC_HD OC_INLINE PathState path_begin(const RenderParams& p, int i, int j, uint32
   st.beta = Vec3(1.0f);
   st.radiance = Vec3(0.0f);
   st.bounce = 0;
+  st.volume_bounces = 0;
   st.alive = true;
   return st;
 }
 
+// The physical medium along [0, t_surface) of the path's ray (render/medium.h). Returns false when
+// the ray reaches the surface or the sky, its weight already in st.beta (1 for a sampled free
+// flight that passed, the exact transmittance for a medium that only absorbs); true when the step
+// ends here: a collision (next-event estimation to the light, then a direction from the phase
+// function; st.alive says whether the path goes on) or a path absorbed.
+OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_surface) {
+  const Scene& s = p.scene;
+  const RayChords chords(p.tree.header, st.ray);
+  const double tmax = double(t_surface);
+  if (!(max_component(s.cloud_albedo) > 0.0f)) {  // albedo 0: nothing scatters, no sampling
+    OpticalDepthVisitor v{chords, leaf_extinction(p), 0.0, tmax, tau_cutoff(s.threshold)};
+    traverse(p.tree, st.ray, 0.0f, t_surface, v);
+    const float tr = v.tau < v.tau_stop ? transmittance_of(v.tau) : 0.0f;
+    if (!(tr > 0.0f)) return true;
+    st.beta *= tr;
+    return false;
+  }
+  FreeFlightVisitor v{chords, leaf_extinction(p), 0.0, tmax, sample_optical_depth(st.rng)};
+  traverse(p.tree, st.ray, 0.0f, t_surface, v);
+  if (v.t_hit < 0.0) return false;
+  // A collision at x: it scatters with probability albedo = sigma_s / sigma_t, carried as a weight.
+  const Vec3 x = st.ray.o + st.ray.d * float(v.t_hit);
+  const Vec3 w = normalize(st.ray.d);
+  st.beta *= s.cloud_albedo;
+  if (max_component(s.light_intensity) > 0.0f) {
+    // In-scattered light: I p(w . wi) T / d^2 (the point light's radiant intensity over d^2).
+    const Vec3 y = sample_light(s, st.rng);
+    const Vec3 wi = y - x;
+    const float d2 = dot(wi, wi);
+    const float tr = shadow_transmittance_for<CloudModel::Physical>(p, x, y, ~0u);
+    if (tr > 0.0f && d2 > 0.0f)
+      st.radiance +=
+          st.beta * s.light_intensity * (tr * hg_phase(dot(w, wi) * (1.0f / sqrtf(d2)), s.g) / d2);
+  }
+  if (++st.volume_bounces >= s.max_volume_bounces) return true;
+  st.ray = Ray{x, sample_hg(w, s.g, st.rng)};
+  // Russian roulette from the fourth scattering event on: survive with probability max(beta).
+  if (st.volume_bounces >= 4) {
+    const float q = fminf(1.0f, max_component(st.beta));
+    if (q < 1.0f) {
+      if (!(st.rng.uniform() < q)) return true;
+      st.beta = st.beta * (1.0f / q);
+    }
+  }
+  st.alive = true;
+  return true;
+}
+
 // One bounce: the cloud in front of the nearest surface, then the surface (direct light and the
 // next direction) or the sky. Clears st.alive when the path ends.
-OC_HD inline void path_step(const RenderParams& p, PathState& st) {
+template <CloudModel M>
+OC_HD inline void path_step_for(const RenderParams& p, PathState& st) {
   const Scene& s = p.scene;
   const float inf = oc_inf();
   Ray& ray = st.ray;
   Vec3& beta = st.beta;
   Rng& rng = st.rng;
-  const uint32_t bounce = st.bounce++;
+  const uint32_t bounce = st.bounce;
   st.alive = false;
   // Nearest surface.
   float t_surface = inf;
@@ -222,11 +300,16 @@ OC_HD inline void path_step(const RenderParams& p, PathState& st) {
     }
   }
   // The cloud in front of it.
-  CompositeVisitor cv{&p, &rng};
-  traverse(p.tree, ray, 0.0f, t_surface, cv);
-  st.radiance += beta * cv.radiance;
-  if (cv.absorbed) return;
-  beta *= cv.transmittance;
+  if constexpr (M == CloudModel::Physical) {
+    if (medium_segment(p, st, t_surface)) return;
+  } else {
+    CompositeVisitor cv{&p, &rng};
+    traverse(p.tree, ray, 0.0f, t_surface, cv);
+    st.radiance += beta * cv.radiance;
+    if (cv.absorbed) return;
+    beta *= cv.transmittance;
+  }
+  st.bounce = bounce + 1;
   if (surface == 0) {
     st.radiance += beta * s.sky;
     return;
@@ -242,7 +325,7 @@ OC_HD inline void path_step(const RenderParams& p, PathState& st) {
     const float d2 = dot(wi, wi);
     const float cos_l = dot(n, wi) * (1.0f / sqrtf(d2));
     if (cos_l > 0.0f) {
-      const float tr = shadow_transmittance(p, x + n * kRayEpsilon, y, ~0u);
+      const float tr = shadow_transmittance_for<M>(p, x + n * kRayEpsilon, y, ~0u);
       st.radiance += beta * s.ground_albedo * s.light_intensity * (tr * cos_l / (kPi * d2));
     }
     if (last) return;
@@ -282,12 +365,29 @@ OC_HD inline void path_step(const RenderParams& p, PathState& st) {
   st.alive = true;
 }
 
+OC_HD inline void path_step(const RenderParams& p, PathState& st) {
+  if (p.scene.model == CloudModel::Physical)
+    path_step_for<CloudModel::Physical>(p, st);
+  else
+    path_step_for<CloudModel::Report>(p, st);
+}
+
 // The AOVs: one value of the primary ray, in all three channels.
+// Optical depth and transmittance read the physical medium's sigma_t and density; transmittance
+// in the report's model is (1 - alpha)^count.
 OC_HD OC_INLINE Vec3 render_aov(const RenderParams& p, const Ray& ray) {
   if (p.aov == Aov::Count) {
     CountVisitor v;
     traverse(p.tree, ray, 0.0f, oc_inf(), v);
     return Vec3(v.count);
+  }
+  if (p.aov == Aov::OpticalDepth ||
+      (p.aov == Aov::Transmittance && p.scene.model == CloudModel::Physical)) {
+    const bool depth = p.aov == Aov::OpticalDepth;
+    OpticalDepthVisitor v{RayChords(p.tree.header, ray), leaf_extinction(p), 0.0, oc_inf(),
+                          depth ? oc_inf() : 110.0};
+    traverse(p.tree, ray, 0.0f, oc_inf(), v);
+    return Vec3(depth ? float(v.tau) : transmittance_of(v.tau));
   }
   TransmittanceVisitor v{1.0f - p.scene.alpha, 0.0f, ~0u};
   traverse(p.tree, ray, 0.0f, oc_inf(), v);
@@ -296,11 +396,19 @@ OC_HD OC_INLINE Vec3 render_aov(const RenderParams& p, const Ray& ray) {
 
 // One sample of pixel (i, j), sample number `sample` (0-based): RGB radiance, or the AOV in
 // all three channels.
-OC_HD inline Vec3 render_sample(const RenderParams& p, int i, int j, uint32_t sample) {
+// The beauty sample of model M (p.aov is not read).
+template <CloudModel M>
+OC_HD inline Vec3 beauty_sample_for(const RenderParams& p, int i, int j, uint32_t sample) {
   PathState st = path_begin(p, i, j, sample);
-  if (p.aov != Aov::Beauty) return render_aov(p, st.ray);
-  while (st.alive) path_step(p, st);
+  while (st.alive) path_step_for<M>(p, st);
   return st.radiance;
+}
+
+OC_HD inline Vec3 render_sample(const RenderParams& p, int i, int j, uint32_t sample) {
+  if (p.aov != Aov::Beauty) return render_aov(p, path_begin(p, i, j, sample).ray);
+  return p.scene.model == CloudModel::Physical
+             ? beauty_sample_for<CloudModel::Physical>(p, i, j, sample)
+             : beauty_sample_for<CloudModel::Report>(p, i, j, sample);
 }
 
 }  // namespace oc
