@@ -130,7 +130,8 @@ int run_render(const RenderFlags& f) {
     const uint32_t samples = std::max<uint32_t>(1, job.scene.light_cache_samples);
     const double cache_bytes =
         double(tree.header.leaf_count) * 4.0 * (1.0 + double((samples + 63) / 64));
-    const double used = double(mesh_bytes(mesh)) + double(tree.bytes()) + double(frame_bytes(job));
+    const double used = double(mesh_bytes(mesh)) + double(tree.bytes()) +
+                        double(tree.coverage_bytes()) + double(frame_bytes(job));
     if (used + cache_bytes > job.max_memory_mb * 1048576.0) {
       std::ostringstream m;
       m << "the light cache (" << tree.header.leaf_count << " leaves x " << samples
@@ -199,12 +200,16 @@ int run_render(const RenderFlags& f) {
                      {"target", vec_json(job.camera.target)},
                      {"up", vec_json(job.camera.up)},
                      {"fov_y_deg", job.camera.fov_y_deg}};
-      s["octree"] = {
-          {"resolution", tree.header.resolution}, {"fill", fill_name(tree.fill)},
-          {"depth", tree.header.depth},           {"nodes", tree.header.node_count},
-          {"leaves", tree.header.leaf_count},     {"bytes", tree.bytes()},
-          {"build_seconds", tree.build_seconds},  {"root_min", vec_json(tree.header.root_min)},
-          {"root_size", tree.header.root_size}};
+      s["octree"] = {{"resolution", tree.header.resolution},
+                     {"fill", fill_name(tree.fill)},
+                     {"depth", tree.header.depth},
+                     {"nodes", tree.header.node_count},
+                     {"leaves", tree.header.leaf_count},
+                     {"bytes", tree.bytes()},
+                     {"coverage_bytes", tree.coverage_bytes()},
+                     {"build_seconds", tree.build_seconds},
+                     {"root_min", vec_json(tree.header.root_min)},
+                     {"root_size", tree.header.root_size}};
       // Invalid UTF-8 (a model path from a scene file) is replaced, not a throw mid-write.
       const std::string text =
           s.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
