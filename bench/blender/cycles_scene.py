@@ -42,7 +42,7 @@ DEFAULTS = {
 TOP_KEYS = {"model", "resolution", "fill", "camera", "size", "spp", "cloud", "ground", "light",
             "sky", "sphere", "max_bounces", "exposure", "comment"}
 CLOUD_KEYS = {"alpha", "albedo", "threshold", "estimator", "light_cache_samples",
-              # the physical medium (being added to octocloud): extinction per world unit,
+              # the physical medium (render/scene.h): extinction per world unit,
               # single-scattering albedo, Henyey-Greenstein g, density, volume bounces
               "model", "sigma_t", "g", "density", "max_volume_bounces"}
 
@@ -233,11 +233,20 @@ def add_cloud(c, boundary):
     m, nt, out = node_material("cloud")
     # A homogeneous medium inside the closed boundary, no surface (the Surface socket left
     # empty: the boundary itself is invisible, only the volume shades). Volume Scatter gives
-    # sigma_s = density * colour (Henyey-Greenstein, anisotropy g); Volume Absorption gives
-    # sigma_a = density * (1 - colour). With density = sigma_t and colour = albedo for both:
+    # sigma_s = density * colour and adds only that to the extinction (the node alone is a
+    # non-absorbing medium of extinction density * colour, Henyey-Greenstein, anisotropy g);
+    # Volume Absorption gives sigma_a = density * (1 - colour) (Cycles' svm_node_closure_volume:
+    # weight = colour, or 1 - colour for absorption, times density, is both the closure's weight
+    # and its extinction). With density = sigma_t and colour = albedo for both:
     # sigma_s + sigma_a = sigma_t and sigma_s / sigma_t = albedo per channel, the medium of
-    # octocloud's physical model. World units are the same in both scenes (the axis map is a
-    # rotation), so sigma_t per world unit needs no scale.
+    # octocloud's physical model. (Equivalently: Scatter colour 1 density albedo sigma_t plus
+    # Absorption colour 0 density (1 - albedo) sigma_t, for a grey albedo.) Measured, not only
+    # read: bench/blender/check_volume_nodes.py (Absorption colour (0.25, 0.5, 1) density 2
+    # across L = 1 gives exp(-2 (1 - c)) per channel to 1e-5; Scatter alone with that colour in
+    # a furnace of sky 1 gives 1.00 in every channel, so its albedo is 1 and its extinction
+    # density * colour), and the absorber-only bunny against octocloud's --aov transmittance
+    # (bench/results/blender-notes.md). World units are the same in both scenes (the axis map is
+    # a rotation), so sigma_t per world unit needs no scale.
     sigma_t = float(c["sigma_t"])
     albedo = c.get("albedo", [1.0, 1.0, 1.0])
     sc = nt.nodes.new("ShaderNodeVolumeScatter")
@@ -393,14 +402,30 @@ def main():
     # at interactions 1 .. B+1, the sky included). B = M - 1 gives the same point-light paths;
     # Cycles then also lights the M-th interaction by the sky, which octocloud does not: the
     # bench scenes use M = 32, where such paths (all after Russian roulette) are far below noise.
+    #
+    # Volume bounces. octocloud's max_volume_bounces V bounds the scattering events of a path in
+    # the medium, next-event estimation at every one (the V-th too), and they are counted apart
+    # from the surface interactions (render/integrator.h: medium_segment counts volume_bounces,
+    # path_step_for counts bounce). Cycles' volume_bounces V does the same (next-event estimation
+    # at the scattering event, the path ends after the V-th), but Cycles also counts every
+    # volume scattering event in its total `bounce`, which max_bounces caps (path_state_next:
+    # bounce + 1 for every non-transparent event, volume scatter included). With the total at
+    # B, a dense cloud's paths would be cut after B scattering events in Cycles only (a dark
+    # bias in thick media). So the total is B + V and the per-type limits (diffuse, glossy,
+    # transmission B each, volume V) do the capping; a path mixing surface types can then take
+    # more than B surface interactions in Cycles (octocloud caps their sum at M), which after
+    # Russian roulette at M = 32 is far below noise.
+    # The boundary mesh has no surface shader: its crossings are transparent bounces (their own
+    # counter, 1024; a shadow ray or path through the bunny crosses a few dozen at most).
     M = int(s["max_bounces"])
     B = max(0, M - 1)
-    c.max_bounces = B
+    V = int(s["cloud"].get("max_volume_bounces", 64)) if cloud else 0
+    c.max_bounces = B + V
     c.diffuse_bounces = B
     c.glossy_bounces = B
     c.transmission_bounces = B
     c.transparent_max_bounces = 1024
-    c.volume_bounces = int(s["cloud"].get("max_volume_bounces", 64)) if cloud else 0
+    c.volume_bounces = V
     c.min_light_bounces = 0
     c.min_transparent_bounces = 0
 
