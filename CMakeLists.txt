@@ -35,6 +35,8 @@ find_package(ZLIB REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# Optional: OpenEXR for .exr output (Debian libopenexr-dev); without it .exr is refused clearly.
+find_package(OpenEXR CONFIG QUIET)
 
 # Host code must round like the device code (no contraction into FMA) so that the CPU reference
 # and the CUDA backend compute bit-identical rays and traversals.
@@ -113,6 +115,13 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/app/default_scene.h
      CONTENT "// Generated from assets/scenes/bunny.json by CMakeLists.txt.\n#pragma once\nnamespace oc {\ninline constexpr const char kDefaultSceneJson[] = R\"ocscene(@OC_DEFAULT_SCENE_JSON@)ocscene\";\n}\n"
      @ONLY)
 target_include_directories(oc_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+if(TARGET OpenEXR::OpenEXR)
+  target_link_libraries(oc_app PRIVATE OpenEXR::OpenEXR)
+  target_compile_definitions(oc_app PRIVATE OC_HAVE_OPENEXR=1)
+  message(STATUS "octocloud: OpenEXR ${OpenEXR_VERSION}: .exr output ON")
+else()
+  message(STATUS "octocloud: OpenEXR not found: .exr output OFF")
+endif()
 
 # The viewer's logic without GL, GLFW, ImGui or glad (camera moves, frame scheduling, change
 # detection, settings, the model side, screenshot files): built without GLFW too, so its tests run

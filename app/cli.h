@@ -12,7 +12,8 @@ namespace oc {
 struct RenderFlags {
   std::string scene, model, fill, eye, target, up, size, backend, light_cache, aov, out, stats;
   std::string medium, albedo, density;  // the physical medium's flags
-  double res = 0, alpha = 0, threshold = 0, fov = 0, max_octree_mb = 0, exposure = 0;
+  std::string res;                      // --res, read by parse_decimal (strtod), as the viewer does
+  double alpha = 0, threshold = 0, fov = 0, max_octree_mb = 0, exposure = 0;
   double sigma_t = 0, g = 0;
   long long max_volume_bounces = 0;
   CLI::Option *o_sigma_t = nullptr, *o_g = nullptr, *o_mvb = nullptr;
@@ -20,6 +21,8 @@ struct RenderFlags {
   CLI::Option *o_mm = nullptr, *o_checkpoint = nullptr;
   long long spp = 0;
   long long seed = 0;
+  long long turntable = 0;  // render only: --turntable N frames about the target
+  CLI::Option* o_turntable = nullptr;
   bool no_jitter = false;
   CLI::Option *o_res = nullptr, *o_alpha = nullptr, *o_threshold = nullptr, *o_fov = nullptr,
               *o_spp = nullptr, *o_seed = nullptr, *o_mb = nullptr, *o_exposure = nullptr;

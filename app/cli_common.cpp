@@ -115,7 +115,7 @@ RenderJob make_job(const RenderFlags& f, const std::string& default_scene) {
   else
     load_scene_file(default_scene, job);
   if (!f.model.empty()) job.model = f.model;
-  if (f.o_res && f.o_res->count()) job.build.resolution = f.res;
+  if (f.o_res && f.o_res->count()) job.build.resolution = parse_decimal("--res", f.res);
   if (!f.fill.empty()) job.build.fill = parse_fill(f.fill);
   if (f.o_mb && f.o_mb->count()) {
     if (!(f.max_octree_mb > 0.0) || !std::isfinite(f.max_octree_mb))

@@ -23,7 +23,12 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
   CLI::App* render = app.add_subcommand("render", "render headless to an image");
   add_render_flags(*render, render_flags);
   render->add_option("--out", render_flags.out,
-                     "output image (.png tone-mapped sRGB, .pfm linear)");
+                     "output image (.png tone-mapped sRGB, .pfm or .exr linear); with "
+                     "--turntable a pattern (frames/%04d.png) or a .mp4 (through ffmpeg)");
+  render_flags.o_turntable = render->add_option(
+      "--turntable", render_flags.turntable,
+      "render N frames orbiting the camera about the target (up axis, same distance and "
+      "elevation)");
 
   ExportFlags export_flags;
   CLI::App* exp = app.add_subcommand("export-leaves", "write every leaf box in world coordinates");

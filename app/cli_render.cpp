@@ -1,20 +1,24 @@
 // `octocloud render`: load, build, render progressively, write the image and the figures.
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "app/atomic_file.h"
 #include "app/cli.h"
+#include "app/frame_pattern.h"
 #include "app/image_io.h"
 #include "app/progress.h"
 #include "app/renderer_factory.h"
+#include "app/turntable.h"
 #include "base/check.h"
 #include "mesh/input_limits.h"
 
@@ -78,16 +82,84 @@ uint64_t frame_bytes(const RenderJob& job) {
   return uint64_t(job.frame.width) * uint64_t(job.frame.height) * 64u;
 }
 
+constexpr long long kMaxTurntableFrames = 100000;
+
+std::string make_temp_folder(const std::string& stem) {
+  std::string t = (std::filesystem::temp_directory_path() / (stem + "-XXXXXX")).string();
+  if (!mkdtemp(t.data())) throw Error("cannot create a temporary folder: " + t);
+  return t;
+}
+
+// ffmpeg -framerate 30 -i DIR/%06d.png OUT (even width and height for yuv420p), run without a
+// shell; throws with its exit status when it fails.
+void encode_video(const std::string& ffmpeg, const FramePattern& frames, int count,
+                  const std::string& out) {
+  const std::string input = frames.prefix + "%06d" + frames.suffix;
+  std::vector<std::string> args = {
+      ffmpeg,     "-y",      "-loglevel", "error", "-framerate",
+      "30",       "-i",      input,       "-vf",   "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+      "-pix_fmt", "yuv420p", out};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::cerr << "encoding " << count << " frames with " << ffmpeg << "\n";
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error(std::string("cannot start ffmpeg: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::execv(ffmpeg.c_str(), argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw Error(printable_path(out) + ": ffmpeg failed (" +
+                (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                   : std::string("killed by a signal")) +
+                ")");
+}
+
 }  // namespace
 
 int run_render(const RenderFlags& f) {
   InterruptHandlers interrupts;
   RenderJob job = make_job(f);
-  if (job.out.empty()) throw Error("render needs --out FILE (.png or .pfm)");
+  if (job.out.empty()) throw Error("render needs --out FILE (.png, .pfm or .exr)");
+  const bool turntable = f.o_turntable && f.o_turntable->count();
+  FramePattern frames;
+  std::string ffmpeg, video_dir;
+  if (turntable) {  // the pattern, the frame count and ffmpeg before any work
+    if (f.turntable < 1 || f.turntable > kMaxTurntableFrames)
+      throw Error("--turntable must be a number of frames between 1 and " +
+                  std::to_string(kMaxTurntableFrames) + ", got " + std::to_string(f.turntable));
+    if (job.checkpoint_seconds > 0) throw Error("--checkpoint does not go with --turntable");
+    frames = parse_frame_pattern(job.out);
+    if (frames.video) {
+      ffmpeg = find_on_path("ffmpeg");
+      if (ffmpeg.empty())
+        throw Error(printable_path(job.out) +
+                    ": --out .mp4 needs ffmpeg on PATH (not found; install ffmpeg), or write the "
+                    "frames with --out frames/%04d.png");
+      check_writable(job.out);
+    } else {
+      // The frames' folder is created (frames/%04d.png into a new frames/).
+      const std::filesystem::path dir = std::filesystem::path(frame_path(frames, 0)).parent_path();
+      std::error_code ec;
+      if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+      if (ec)
+        throw Error(printable_path(dir.string()) +
+                    ": cannot create the frames' folder: " + ec.message());
+    }
+  }
   {  // fail on an unwritable or unsupported output before the work; nothing is created yet
-    if (image_format_of(job.out) == ImageFormat::Unknown)
-      throw Error(printable_path(job.out) + ": unsupported image format (use .png or .pfm)");
-    check_writable(job.out);
+    const std::string first = turntable && !frames.video ? frame_path(frames, 0) : job.out;
+    if (!frames.video) {
+      if (image_format_of(first) == ImageFormat::Unknown)
+        throw Error(printable_path(first) + ": unsupported image format (use .png, .pfm or .exr)");
+      if (image_format_of(first) == ImageFormat::Exr && !have_openexr())
+        throw Error(printable_path(first) + ": this build has no OpenEXR; use .pfm");
+      check_writable(first);
+    }
     if (!job.stats.empty()) check_writable(job.stats);
   }
   // The backend first, so that --backend cuda without a device fails before any work.
@@ -154,6 +226,8 @@ int run_render(const RenderFlags& f) {
                                 : std::max<uint32_t>(1, uint32_t(std::min(16.0, 2e5 / pixels)));
   std::vector<float> rgb;
   double seconds = 0;
+  std::string out = job.out;  // the image being rendered (a turntable's current frame)
+  int frame_index = 0;
   auto write_outputs = [&](bool interrupted, bool checkpoint) {
     const uint32_t spp = renderer->samples_done();
     renderer->film().read_mean(rgb);
@@ -165,7 +239,7 @@ int run_render(const RenderFlags& f) {
     } else if (job.frame.aov == Aov::Transmittance) {
       png_scale = 1.0f;
     }
-    write_image(job.out, rgb, job.frame.width, job.frame.height, png_scale);
+    write_image(out, rgb, job.frame.width, job.frame.height, png_scale);
     const double sps = seconds > 0 ? pixels * spp / seconds : 0.0;
     if (!job.stats.empty()) {
       nlohmann::json s;
@@ -176,6 +250,8 @@ int run_render(const RenderFlags& f) {
       s["spp"] = spp;
       s["spp_requested"] = job.spp;
       s["interrupted"] = interrupted;
+      if (turntable)
+        s["turntable"] = {{"frames", f.turntable}, {"frame", frame_index}, {"out", job.out}};
       s["checkpoint"] = checkpoint;
       s["aov"] = enum_name(kAovNames, job.frame.aov);
       s["seed"] = job.frame.seed;
@@ -218,38 +294,79 @@ int run_render(const RenderFlags& f) {
     return sps;
   };
 
-  ProgressBar bar("render");
-  const auto t0 = std::chrono::steady_clock::now();
-  auto last_checkpoint = t0;
-  g_phase = 1;  // from here an interrupt keeps the samples
-  while (renderer->samples_done() < job.spp && g_signals.load() == 0) {
-    renderer->render_pass(std::min(per_pass, job.spp - renderer->samples_done()));
-    bar.update(renderer->samples_done(), job.spp);
-    const auto now = std::chrono::steady_clock::now();
-    if (job.checkpoint_seconds > 0 && renderer->samples_done() < job.spp && g_signals.load() == 0 &&
-        std::chrono::duration<double>(now - last_checkpoint).count() >= job.checkpoint_seconds) {
-      seconds = std::chrono::duration<double>(now - t0).count();
-      write_outputs(false, true);
-      std::cerr << (bar.enabled() ? "\n" : "") << "checkpoint: " << renderer->samples_done()
-                << " spp written to " << printable_path(job.out) << "\n";
-      last_checkpoint = std::chrono::steady_clock::now();
+  // One still, or the turntable's frames: each a full render of job.spp samples from the
+  // start camera turned about the target (app/turntable.h); the octree and light cache stay.
+  const int frame_count = turntable ? int(f.turntable) : 1;
+  if (turntable && frames.video) video_dir = make_temp_folder("octocloud-turntable");
+  struct RemoveFolder {
+    const std::string& dir;
+    ~RemoveFolder() {
+      std::error_code ec;
+      if (!dir.empty()) std::filesystem::remove_all(dir, ec);
     }
+  } remove_video_dir{video_dir};
+  FramePattern video_frames;
+  video_frames.prefix = video_dir + "/";
+  video_frames.suffix = ".png";
+  video_frames.width = 6;
+  const auto t_all = std::chrono::steady_clock::now();
+  bool interrupted = false;
+  double sps = 0;
+  g_phase = 1;  // from here an interrupt keeps the samples
+  for (frame_index = 0; frame_index < frame_count && !interrupted; ++frame_index) {
+    if (turntable) {
+      out = frames.video ? frame_path(video_frames, frame_index) : frame_path(frames, frame_index);
+      renderer->set_frame(job.scene, turntable_frame(job.camera, frame_index, frame_count),
+                          job.frame);
+    }
+    ProgressBar bar(turntable ? "frame " + std::to_string(frame_index + 1) + "/" +
+                                    std::to_string(frame_count)
+                              : std::string("render"));
+    const auto t0 = std::chrono::steady_clock::now();
+    auto last_checkpoint = t0;
+    while (renderer->samples_done() < job.spp && g_signals.load() == 0) {
+      renderer->render_pass(std::min(per_pass, job.spp - renderer->samples_done()));
+      bar.update(renderer->samples_done(), job.spp);
+      const auto now = std::chrono::steady_clock::now();
+      if (job.checkpoint_seconds > 0 && renderer->samples_done() < job.spp &&
+          g_signals.load() == 0 &&
+          std::chrono::duration<double>(now - last_checkpoint).count() >= job.checkpoint_seconds) {
+        seconds = std::chrono::duration<double>(now - t0).count();
+        write_outputs(false, true);
+        std::cerr << (bar.enabled() ? "\n" : "") << "checkpoint: " << renderer->samples_done()
+                  << " spp written to " << printable_path(out) << "\n";
+        last_checkpoint = std::chrono::steady_clock::now();
+      }
+    }
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    bar.finish();
+    interrupted = g_signals.load() > 0;
+    sps = write_outputs(interrupted, false);
+    if (!frames.video) std::cout << out << "\n";
   }
-  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  bar.finish();
-  const bool interrupted = g_signals.load() > 0;
-  const double sps = write_outputs(interrupted, false);
-  std::cerr << "rendered " << job.frame.width << "x" << job.frame.height << " at "
-            << renderer->samples_done() << " spp"
-            << (interrupted ? " (interrupted; " + std::to_string(job.spp) + " asked)"
-                            : std::string())
-            << " in " << seconds << " s (" << sps / 1e6 << " M samples/s)\n";
-  std::cout << job.out << "\n";
+  --frame_index;  // the last frame written
+  if (!turntable) {
+    std::cerr << "rendered " << job.frame.width << "x" << job.frame.height << " at "
+              << renderer->samples_done() << " spp"
+              << (interrupted ? " (interrupted; " + std::to_string(job.spp) + " asked)"
+                              : std::string())
+              << " in " << seconds << " s (" << sps / 1e6 << " M samples/s)\n";
+  } else {
+    const double all =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+    std::cerr << "rendered " << (frame_index + 1) << " of " << frame_count << " turntable frames, "
+              << job.frame.width << "x" << job.frame.height << " at " << job.spp << " spp, in "
+              << all << " s\n";
+  }
   if (interrupted) {
     std::cerr << "octocloud: interrupted at " << renderer->samples_done() << " of " << job.spp
-              << " spp; wrote " << printable_path(job.out)
+              << " spp; wrote " << printable_path(out)
               << (job.stats.empty() ? "" : " and " + printable_path(job.stats)) << "\n";
     return 130;
+  }
+  if (frames.video) {
+    encode_video(ffmpeg, video_frames, frame_count, job.out);
+    std::cout << job.out << "\n";
   }
   return 0;
 }

@@ -90,6 +90,7 @@ double relative_mse(const std::vector<float>& x, const std::vector<float>& ref) 
 ImageFormat image_format_of(const std::string& path) {
   if (has_extension(path, ".png")) return ImageFormat::Png;
   if (has_extension(path, ".pfm")) return ImageFormat::Pfm;
+  if (has_extension(path, ".exr")) return ImageFormat::Exr;
   return ImageFormat::Unknown;
 }
 
@@ -104,8 +105,11 @@ void write_image(const std::string& path, const std::vector<float>& rgb, int wid
     case ImageFormat::Pfm:
       write_pfm(path, rgb, width, height);
       break;
+    case ImageFormat::Exr:
+      write_exr(path, rgb, width, height);
+      break;
     default:
-      throw Error(printable_path(path) + ": unsupported image format (use .png or .pfm)");
+      throw Error(printable_path(path) + ": unsupported image format (use .png, .pfm or .exr)");
   }
 }
 

@@ -13,16 +13,22 @@ void write_png_rgba(const std::string& path, const uint8_t* rgba, int width, int
 void write_pfm(const std::string& path, const std::vector<float>& rgb, int width, int height);
 // Reads a colour PFM back (rows returned top to bottom). Throws oc::Error.
 std::vector<float> read_pfm(const std::string& path, int& width, int& height);
+// Linear RGB floats to OpenEXR (float R, G, B channels, unclamped; app/image_exr.cpp). Throws
+// oc::Error, also "this build has no OpenEXR" where it was not found at build time.
+void write_exr(const std::string& path, const std::vector<float>& rgb, int width, int height);
+// Reads R, G, B of an OpenEXR file as floats, rows top to bottom (tests). Throws oc::Error.
+std::vector<float> read_exr(const std::string& path, int& width, int& height);
+bool have_openexr();  // whether this build writes .exr
 // Linear RGB to sRGB-encoded RGBA8 (values clamped to [0, 1] after multiplying by scale).
 std::vector<uint8_t> linear_to_srgb8(const std::vector<float>& rgb, float scale);
 // The error measure of docs/method.md, section 6: mean over pixels and channels of
 // (x - ref)^2 / (ref^2 + 0.01), x and ref of equal size (linear RGB floats).
 double relative_mse(const std::vector<float>& x, const std::vector<float>& ref);
-// The image format a path names, by its extension in any case (.png, .pfm).
-enum class ImageFormat { Png, Pfm, Unknown };
+// The image format a path names, by its extension in any case (.png, .pfm, .exr).
+enum class ImageFormat { Png, Pfm, Exr, Unknown };
 ImageFormat image_format_of(const std::string& path);
 
-// Writes by extension: .png (tone-mapped sRGB 8-bit) or .pfm (linear). Throws oc::Error for
+// Writes by extension: .png (tone-mapped sRGB 8-bit), .pfm or .exr (linear). Throws oc::Error for
 // other extensions or unwritable paths.
 void write_image(const std::string& path, const std::vector<float>& rgb, int width, int height,
                  float png_scale);

@@ -37,6 +37,22 @@ void load_scene_file(const std::string& path, RenderJob& job);
 // The same from text already read; `path` names it in messages and anchors relative models.
 void load_scene_text(const std::string& text, const std::string& path, RenderJob& job);
 
+// Writes job as a scene file (JSON, every key load_scene_text reads): the model as an absolute
+// path, the resolution as the double it is (shortest text that reads back to it), floats as the
+// shortest decimal that reads back to the same float; load_scene_text(scene_json(job)) gives the
+// same build, scene, camera, frame (size, seed, jitter, AOV), spp and exposure. Not written: the
+// backend, output paths and budgets (command-line matters).
+std::string scene_json(const RenderJob& job);
+// The equivalent command: `exe render --scene SCENE --spp N --out OUT`, paths shell-quoted.
+std::string render_command(const std::string& exe, const std::string& scene_path, uint32_t spp,
+                           const std::string& out);
+
+// A decimal number parsed with strtod (the whole text; "nan" reads as NaN): --res and the
+// viewer's resolution field read the same double from the same text. Throws oc::Error.
+double parse_decimal(const std::string& flag, const std::string& text);
+// The shortest %.Ng (N <= 17) that strtod reads back to v exactly ("0.02", not 0.0200000000000).
+std::string decimal_text(double v);
+
 // "x,y,z" -> Vec3, "WxH" -> width, height; throw oc::Error naming the flag on bad input.
 Vec3 parse_vec3(const std::string& flag, const std::string& text);
 void parse_size(const std::string& text, int& width, int& height);

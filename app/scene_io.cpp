@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -66,6 +68,11 @@ std::string string_of(const json& j, const std::string& where) {
   return j.get<std::string>();
 }
 
+bool bool_of(const json& j, const std::string& where) {
+  if (!j.is_boolean()) throw Error(where + " must be true or false");
+  return j.get<bool>();
+}
+
 void check_keys(const json& obj, const std::string& where,
                 std::initializer_list<const char*> keys) {
   if (!obj.is_object())
@@ -125,7 +132,7 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
     if (!j.is_object()) throw Error("the scene must be a JSON object");
     check_keys(j, "",
                {"model", "resolution", "fill", "camera", "size", "spp", "cloud", "ground", "light",
-                "sky", "sphere", "max_bounces", "exposure", "comment"});
+                "sky", "sphere", "max_bounces", "exposure", "seed", "jitter", "aov", "comment"});
     const std::filesystem::path dir = std::filesystem::path(path_in).parent_path();
     if (j.contains("model")) {
       if (!j["model"].is_string()) throw Error("model must be a file name (a string)");
@@ -139,6 +146,9 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
     }
     if (j.contains("spp")) job.spp = count_of(j["spp"], "spp", 1, 1e8);
     if (j.contains("exposure")) job.exposure = float_of(j["exposure"], "exposure");
+    if (j.contains("seed")) job.frame.seed = count_of(j["seed"], "seed", 0, 4294967295.0);
+    if (j.contains("jitter")) job.frame.jitter = bool_of(j["jitter"], "jitter");
+    if (j.contains("aov")) job.frame.aov = parse_enum(kAovNames, string_of(j["aov"], "aov"), "aov");
     if (j.contains("max_bounces"))
       job.scene.max_bounces = count_of(j["max_bounces"], "max_bounces", 1, 64);
     if (j.contains("size")) {
@@ -161,7 +171,7 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
       const json& c = j["cloud"];
       check_keys(c, "cloud.",
                  {"alpha", "albedo", "threshold", "estimator", "light_cache_samples", "model",
-                  "sigma_t", "g", "density", "max_volume_bounces"});
+                  "sigma_t", "g", "density", "max_volume_bounces", "keep_light_cache"});
       if (c.contains("model"))
         job.scene.model =
             parse_enum(kCloudModelNames, string_of(c["model"], "cloud.model"), "cloud.model");
@@ -180,6 +190,8 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
       if (c.contains("estimator"))
         job.scene.estimator =
             parse_enum(kEstimatorNames, c["estimator"].get<std::string>(), "cloud.estimator");
+      if (c.contains("keep_light_cache"))
+        job.light_cache_forced = bool_of(c["keep_light_cache"], "cloud.keep_light_cache");
       if (c.contains("light_cache_samples"))
         job.scene.light_cache_samples =
             count_of(c["light_cache_samples"], "cloud.light_cache_samples", 1, 1048576);
@@ -189,8 +201,8 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
       if (g.is_null()) {
         job.scene.ground = false;
       } else {
-        check_keys(g, "ground.", {"y", "albedo"});
-        job.scene.ground = true;
+        check_keys(g, "ground.", {"enabled", "y", "albedo"});
+        job.scene.ground = !g.contains("enabled") || bool_of(g["enabled"], "ground.enabled");
         if (g.contains("y")) job.scene.ground_y = float_of(g["y"], "ground.y");
         if (g.contains("albedo")) job.scene.ground_albedo = vec3_of(g["albedo"], "ground.albedo");
       }
@@ -209,8 +221,8 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
       if (s.is_null()) {
         job.scene.sphere = false;
       } else {
-        check_keys(s, "sphere.", {"center", "radius", "material", "ior", "tint"});
-        job.scene.sphere = true;
+        check_keys(s, "sphere.", {"enabled", "center", "radius", "material", "ior", "tint"});
+        job.scene.sphere = !s.contains("enabled") || bool_of(s["enabled"], "sphere.enabled");
         if (s.contains("center")) job.scene.sphere_center = vec3_of(s["center"], "sphere.center");
         if (s.contains("radius")) job.scene.sphere_radius = float_of(s["radius"], "sphere.radius");
         if (s.contains("ior")) job.scene.sphere_ior = float_of(s["ior"], "sphere.ior");
@@ -226,6 +238,24 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
   } catch (const Error& e) {
     throw Error(path + ": " + e.what());
   }
+}
+
+double parse_decimal(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == text.c_str() || *end != '\0')
+    throw Error(flag + " expects a number, got '" + text + "'");
+  return v;
+}
+
+std::string decimal_text(double v) {
+  char s[40];
+  for (int p = 1; p <= 17; ++p) {
+    std::snprintf(s, sizeof s, "%.*g", p, v);
+    if (std::strtod(s, nullptr) == v) break;
+  }
+  return s;
 }
 
 Vec3 parse_vec3(const std::string& flag, const std::string& text) {

@@ -10,7 +10,7 @@ cd "$root"
 
 packages=(build-essential cmake ninja-build pkg-config git clang-format
   libtbb-dev zlib1g-dev nlohmann-json3-dev libcli11-dev libstb-dev
-  libgtest-dev libbenchmark-dev libgmp-dev libnanovdb-dev
+  libgtest-dev libbenchmark-dev libgmp-dev libnanovdb-dev libopenexr-dev
   libglfw3-dev python3-glad libimgui-dev libglm-dev
   xvfb xauth xdotool libgl1-mesa-dri
   clang-14 libclang-rt-14-dev)  # sanitizer builds and libFuzzer targets (scripts/sanitize.sh)

@@ -20,11 +20,19 @@ if(OC_SANITIZE MATCHES "thread")
 endif()
 gtest_discover_tests(oc_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# Linear images compared from the shell tests (relMSE of two .pfm / .exr files).
+add_executable(oc_image_diff ${CMAKE_CURRENT_SOURCE_DIR}/tools/image_diff.cpp)
+target_link_libraries(oc_image_diff PRIVATE oc_app)
+target_include_directories(oc_image_diff PRIVATE ${PROJECT_SOURCE_DIR})
+
 # Command-line behaviour (exit codes, messages) driven through the real binary.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh)
   add_test(NAME cli.bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
            $<TARGET_FILE:octocloud> ${CMAKE_CURRENT_SOURCE_DIR}/data ${PROJECT_SOURCE_DIR}/assets)
 endif()
+# --turntable: frames written and equal to stills where they must be, bad input refused.
+add_test(NAME cli.turntable COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/turntable_test.sh
+         $<TARGET_FILE:octocloud> $<TARGET_FILE:oc_image_diff> ${PROJECT_SOURCE_DIR}/assets)
 
 # The layer check (cmake/check_layers.cmake) on probe files, with the real layers' rules: an
 # upward include is refused with a message naming it, includes that go down pass.

@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "app/render_job.h"
+#include "app/viewer/panel_file.h"
+
 namespace oc {
 
 namespace {
@@ -36,17 +39,7 @@ const ImVec4 kRed(1.0f, 0.45f, 0.4f, 1.0f), kGrey(0.7f, 0.7f, 0.7f, 1.0f),
 
 void octree_section(ViewSettings& s, const PanelInfo& info, PanelActions& a) {
   if (!ImGui::CollapsingHeader("Octree", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  float res = float(s.resolution);
-  const float finest = float(info.finest_resolution);
-  ImGui::SliderFloat("resolution", &res, finest < 1.0f ? finest : 0.999f, 1.0f, "%.4f",
-                     ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp |
-                         ImGuiSliderFlags_NoRoundToFormat);
-  if (ImGui::IsItemEdited()) s.resolution = res;
-  if (ImGui::IsItemDeactivatedAfterEdit()) a.rebuild = true;  // build once, on release
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip(
-        "leaf edge in model units (largest side = 1); finest within the %.0f MiB budget: %.4g",
-        info.max_octree_mb, info.finest_resolution);
+  resolution_field(s, info, a);  // a decimal entry and slider (app/viewer/panel_file.cpp)
   int fill = s.fill == Fill::Solid ? 1 : 0;
   if (ImGui::Combo("fill", &fill, "shell\0solid\0")) {
     s.fill = fill == 1 ? Fill::Solid : Fill::Shell;
@@ -57,8 +50,8 @@ void octree_section(ViewSettings& s, const PanelInfo& info, PanelActions& a) {
   }
   if (!info.build_error.empty()) wrapped_colored(kRed, info.build_error);
   if (info.tree.present) {
-    ImGui::Text("r %.4g  %s  depth %u", info.tree.resolution, fill_name(info.tree.fill),
-                info.tree.depth);
+    ImGui::Text("r %s  %s  depth %u", decimal_text(info.tree.resolution).c_str(),
+                fill_name(info.tree.fill), info.tree.depth);
     ImGui::Text("%u nodes, %u leaves", info.tree.nodes, info.tree.leaves);
     ImGui::Text("%s, built in %.2f s", human_bytes(double(info.tree.bytes)).c_str(),
                 info.tree.build_seconds);
@@ -195,6 +188,7 @@ PanelActions draw_panel(ViewSettings& s, const PanelInfo& info) {
       wrapped_colored(kRed, info.error);
       if (ImGui::SmallButton("dismiss")) a.dismiss_error = true;
     }
+    file_section(info.file, a.file);  // app/viewer/panel_file.cpp
     octree_section(s, info, a);
     medium_section(s, a);
     cloud_section(s);
@@ -232,7 +226,12 @@ void draw_help_overlay(bool& open) {
         {"R", "reset the camera to the start view"},
         {"W", "octree wireframe on / off"},
         {"Space", "pause / resume"},
-        {"P, F12", "screenshot (PNG)"},
+        {"P, F12", "screenshot (PNG, and PFM and EXR beside it)"},
+        {"Ctrl+S", "save the scene file of what is shown"},
+        {"Ctrl+C", "copy the `octocloud render` command for it"},
+        {"1-4, Ctrl+1-4", "recall, save a camera view"},
+        {"T", "turntable (auto-orbit) on / off"},
+        {"F5", "reload the model"},
         {"H", "this help"},
         {"Esc", "quit"},
         {"drop a file", "load an OBJ or PLY model"},

@@ -16,6 +16,13 @@
 namespace oc {
 
 int run_viewer(const RenderJob& job, const ViewFlags& flags) {
+  try {  // a missing --screenshot-dir is created at start, or refused here
+    if (!flags.screenshot_dir.empty() && prepare_screenshot_dir(flags.screenshot_dir))
+      std::cerr << "octocloud: created the screenshot folder " << flags.screenshot_dir << "\n";
+  } catch (const Error& e) {
+    std::cerr << "octocloud: " << e.what() << "\n";
+    return 1;
+  }
   std::unique_ptr<Window> window;
   try {
     window = std::make_unique<Window>(
@@ -37,7 +44,8 @@ ViewerApp::ViewerApp(const RenderJob& job, const ViewFlags& flags, Window& windo
       window_(window),
       imgui_(window.handle(), window.content_scale()),
       render_(job, /*synchronous=*/flags.frames > 0),
-      model_(job.model, job.build.max_octree_mb, job.max_memory_mb) {
+      model_(job.model, job.build.max_octree_mb, job.max_memory_mb),
+      handoff_(flags_, settings_, model_, render_, window_) {
   settings_.scene = job.scene;
   settings_.camera = job.camera;
   settings_.exposure = job.exposure;
@@ -77,6 +85,7 @@ void ViewerApp::frame() {
   bool continuous = false;
   try {
     handle_input(input, fw, fh, continuous);
+    handoff_.advance(continuous);  // the turntable
   } catch (const std::exception& e) {
     error_ = e.what();
   }
@@ -103,12 +112,14 @@ void ViewerApp::frame() {
   imgui_.begin_frame();
   const PanelActions actions = draw_panel(settings_, panel_info(fw, fh));
   draw_help_overlay(settings_.show_help);
+  handoff_.draw_toasts();
   const bool ui_dragging = ImGui::IsAnyItemActive();
   imgui_.end_frame();
 
   try {
     handle_actions(actions, fw, fh);
     poll_model();
+    if (shot_.pending) render_.settle();  // the PNG and its PFM / EXR: the same samples
     rendered_this_frame_ = render_.update(settings_, fw, fh, continuous || ui_dragging);
     if (std::string e = render_.take_octree_error(); !e.empty()) error_ = e;  // rendering goes on
   } catch (const std::exception& e) {
@@ -141,6 +152,7 @@ void ViewerApp::poll_model() {
   // A new octree goes to the render side (shown from its next pass); the overlay and the title
   // follow the model side.
   const ViewerModel::Change c = model_.poll(settings_, render_);
+  if (c != ViewerModel::Change::None) handoff_.on_model_change(c);
   if (c == ViewerModel::Change::Octree || c == ViewerModel::Change::Model)
     wireframe_.upload(*model_.wire());
   if (c == ViewerModel::Change::Model)
@@ -173,8 +185,10 @@ void ViewerApp::capture(const ScreenshotRequest& request, int fw, int fh) {
     save_screenshot(path, rgba, fw, fh);
     screenshot_message_ = "saved " + path;
     std::cout << path << std::endl;
+    handoff_.after_screenshot(path);  // the linear image beside it, and a toast
   } catch (const std::exception& e) {
     screenshot_message_ = e.what();
+    handoff_.toasts().error(e.what());
     if (request.on_exit) {
       std::cerr << "octocloud: " << e.what() << "\n";
       exit_code_ = 1;
@@ -192,6 +206,7 @@ PanelInfo ViewerApp::panel_info(int fw, int fh) const {
   p.ms_per_frame = frame_ms_;
   p.screenshot_message = screenshot_message_;
   p.error = error_;
+  handoff_.fill(p.file);
   return p;
 }
 

@@ -12,6 +12,7 @@
 #include "app/cli.h"
 #include "app/render_job.h"
 #include "app/viewer/imgui_layer.h"
+#include "app/viewer/viewer_handoff.h"
 #include "app/viewer/viewer_render.h"
 #include "app/viewer/window.h"
 #include "app/viewer/wireframe.h"
@@ -55,6 +56,7 @@ class ViewerApp {
   ViewerRender render_;
   ViewerModel model_;
   ViewSettings settings_;
+  ViewerHandoff handoff_;  // scene files, commands, linear images, bookmarks, turntable, File
 
   double frame_ms_ = 0.0;  // work per frame (events waited for not counted), smoothed
   bool rendered_this_frame_ = false;

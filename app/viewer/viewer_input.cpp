@@ -12,7 +12,10 @@ constexpr double kOrbitRadiansPerUnit = 0.008;  // left drag: radians per window
 }  // namespace
 
 void ViewerApp::handle_input(const ViewportInput& in, int fw, int fh, bool& continuous) {
-  for (int key : in.keys) handle_key(key, fw, fh);
+  for (size_t i = 0; i < in.keys.size(); ++i) {
+    const int mods = i < in.key_mods.size() ? in.key_mods[i] : 0;
+    if (!handoff_.handle_key(in.keys[i], mods, fw, fh)) handle_key(in.keys[i], fw, fh);
+  }
   if (in.orbit_dx != 0.0 || in.orbit_dy != 0.0) {
     // Drag right: the model turns right (the eye moves left); drag down: the eye rises.
     settings_.camera = orbit(settings_.camera, -in.orbit_dx * kOrbitRadiansPerUnit,
@@ -66,6 +69,7 @@ void ViewerApp::handle_actions(const PanelActions& a, int fw, int fh) {
   if (a.frame_model) frame_model(fw, fh);
   if (a.screenshot) shot_ = ScreenshotRequest{true, settings_.screenshot_with_panel, "", false};
   if (a.rebuild) model_.rebuild(settings_);
+  handoff_.apply(a.file, fw, fh);
 }
 
 void ViewerApp::frame_model(int fw, int fh) {

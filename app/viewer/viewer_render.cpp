@@ -75,8 +75,9 @@ double ViewerRender::event_wait(const ViewSettings& s, bool urgent, double idle_
 
 bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interacting) {
   interacting_ = interacting_ || interacting;
+  const bool settle = std::exchange(settle_, false);
   if (pass_.valid()) {
-    if (pass_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+    if (!settle && pass_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
       return false;  // keep showing the last image
     finish_pass();
   }
@@ -102,7 +103,7 @@ bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interactin
   const bool reduced = applied_.frame.width != std::min(fw, max_texture_size()) ||
                        applied_.frame.height != std::min(fh, max_texture_size());
   const uint32_t target = reduced ? std::min<uint32_t>(1, s.target_spp) : s.target_spp;
-  if (has_octree_ && !s.paused && samples_done_ < target) {
+  if (has_octree_ && !s.paused && samples_done_ < target && !settle) {
     start_pass(target);
     // A pass on this thread (CUDA, --frames) is done: tone-map it now, so that this frame shows
     // it (the tone map before the pass would show it one frame late).
@@ -110,6 +111,15 @@ bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interactin
     return true;
   }
   return false;
+}
+
+bool ViewerRender::read_linear(std::vector<float>& rgb, int& width, int& height, uint32_t& spp) {
+  if (pass_.valid() || !have_applied_ || samples_done_ == 0) return false;
+  renderer_->film().read_mean(rgb);
+  width = applied_.frame.width;
+  height = applied_.frame.height;
+  spp = samples_done_;
+  return true;
 }
 
 void ViewerRender::refresh_image(float exposure) {

@@ -53,6 +53,15 @@ class ViewerRender final : public OctreeSink {
   // none. The renderer kept the octree before it, which goes on rendering.
   std::string take_octree_error() { return std::exchange(octree_error_, std::string()); }
 
+  // For a screenshot: the next update() waits for the pass in flight and starts none, so that the
+  // image it shows is the whole accumulation (read_linear then reads the same samples).
+  void settle() { settle_ = true; }
+  // The accumulated linear image (RGB floats, rows top to bottom) at the renderer's current size
+  // and its spp; false (nothing read) while a pass is in flight or before the first sample.
+  bool read_linear(std::vector<float>& rgb, int& width, int& height, uint32_t& spp);
+  // Seed, jitter and AOV of the renders (the size follows the window).
+  const FrameSettings& frame_settings() const { return frame_; }
+
   uint32_t samples_done() const { return samples_done_; }
   uint32_t shown_spp() const { return shown_spp_; }  // samples per pixel of the shown image
   double samples_per_second() const { return scheduler_.samples_per_second(); }
@@ -107,6 +116,7 @@ class ViewerRender final : public OctreeSink {
   uint64_t pass_pixels_ = 0;
   uint32_t pass_spp_ = 0;
   bool interacting_ = false;  // continuous input since the inputs were last applied
+  bool settle_ = false;       // settle(): finish the pass in flight, start none this update
   // Renderer figures read between passes (reading them during a pass would race).
   uint32_t samples_done_ = 0;
   double last_pass_ms_ = 0.0;

@@ -169,7 +169,10 @@ void Window::on_key(GLFWwindow* w, int key, int scancode, int action, int mods) 
     ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
     if (ImGui::GetIO().WantCaptureKeyboard) return;
   }
-  if (action == GLFW_PRESS) self(w)->input_.keys.push_back(key);
+  if (action == GLFW_PRESS) {
+    self(w)->input_.keys.push_back(key);
+    self(w)->input_.key_mods.push_back(mods);
+  }
 }
 
 void Window::on_char(GLFWwindow* w, unsigned int c) {

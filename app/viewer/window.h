@@ -18,6 +18,7 @@ struct ViewportInput {
   double pan_dx = 0, pan_dy = 0;      // right or middle drag (or shift + left), window units
   double wheel = 0;                   // wheel steps, positive = away from the user
   std::vector<int> keys;              // GLFW key codes pressed (not while ImGui has the keyboard)
+  std::vector<int> key_mods;          // GLFW_MOD_* bits held with each of keys (same index)
   std::vector<std::string> dropped;   // files dropped on the window
   bool scale_changed = false;         // the content scale (DPI) changed
 };

@@ -11,11 +11,15 @@
 
 namespace oc {
 
-// octocloud-YYYYmmdd-HHMMSS-<spp>spp.png, local time.
-std::string screenshot_file_name(std::time_t when, uint32_t spp);
+// octocloud-YYYYmmdd-HHMMSS-<spp>spp.png (or another extension: .pfm, .exr, .json), local time.
+std::string screenshot_file_name(std::time_t when, uint32_t spp, const std::string& ext = ".png");
 // dir / name, or dir / name-2.png, -3 ... when that file exists already (two screenshots in the
 // same second at the same spp). An empty dir is the current folder.
 std::string unique_screenshot_path(const std::string& dir, const std::string& name);
+
+// Makes sure dir is a writable folder, creating it (and its parents) when missing; returns true
+// when it was created. Throws oc::Error naming it when it is not a folder or cannot be made.
+bool prepare_screenshot_dir(const std::string& dir);
 
 // Writes a PNG; throws oc::Error with the path when the place is not writable.
 void save_screenshot(const std::string& path, const std::vector<uint8_t>& rgba, int width,

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "app/viewer_core/file_section.h"
 #include "app/viewer_core/wireframe_boxes.h"
 #include "octree/octree.h"
 #include "render/camera.h"
@@ -61,6 +62,7 @@ struct PanelInfo {
   std::string wire_note;
   std::string screenshot_message;  // path written, or why not
   std::string error;               // last exception caught at the frame boundary
+  FileInfo file;                   // the File section (app/viewer_core/file_section.h)
 };
 
 struct PanelActions {
@@ -69,6 +71,7 @@ struct PanelActions {
   bool reset_camera = false;
   bool frame_model = false;
   bool dismiss_error = false;
+  FileActions file;  // the File section's
 };
 
 }  // namespace oc

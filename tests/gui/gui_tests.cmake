@@ -29,3 +29,9 @@ foreach(part frames interactive errors)
   # One Xvfb and a CPU path tracer each: never two at once on a small machine.
   set_tests_properties(gui.viewer.${part} PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
 endforeach()
+# The hand-off (tests/gui/handoff_test.sh): Save scene then `render --scene` gives the viewer's
+# image, the EXR beside each screenshot, errors over the image and on stderr, folders made.
+add_test(NAME gui.viewer.handoff
+         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/handoff_test.sh $<TARGET_FILE:octocloud>
+                 $<TARGET_FILE:oc_image_diff> ${Python3_EXECUTABLE})
+set_tests_properties(gui.viewer.handoff PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

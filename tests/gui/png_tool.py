@@ -108,6 +108,22 @@ def main():
             mx, my = wa // 20, ha // 20
             if box[0] < mx or box[1] < my or box[2] >= wa - mx or box[3] >= ha - my:
                 fail('the overlay changed pixels at the image border, away from the model')
+    elif cmd == 'redtext':
+        # redtext IMAGE X0 Y0 X1 Y1 MIN: at least MIN pixels of the viewer's error red (255, 115,
+        # 102 and its anti-aliased shades) in the box given as fractions of width and height.
+        w, h, px = read_png(args[0])
+        x0, y0, x1, y1 = (float(a) for a in args[1:5])
+        n = 0
+        for y in range(int(y0 * h), int(y1 * h)):
+            for x in range(int(x0 * w), int(x1 * w)):
+                r, g, b = px[y][x]
+                if r > 150 and r > g + 60 and r > b + 60:
+                    n += 1
+        print(f'{args[0]}: {n} error-red pixels in x {x0}..{x1} y {y0}..{y1}')
+        if n < int(args[5]):
+            fail(f'fewer than {args[5]} error-red pixels there')
+        if len(args) > 6 and n > int(args[6]):
+            fail(f'more than {args[6]} error-red pixels there')
     else:
         sys.exit(f'unknown command {cmd}')
 
