@@ -121,7 +121,20 @@ void run_physical(Renderer& r, const std::string& scene, int size, uint32_t ref_
   std::printf("\nPhysical cloud: %s, r=%g %s, %u leaves, coverage %s, %dx%d\n", scene.c_str(),
               s.tree.header.resolution, fill_name(s.tree.fill), s.tree.header.leaf_count,
               s.tree.coverage.empty() ? "no" : "yes", size, size);
-  const double ref_secs = render_timed(r, s, ref_spp, 64, 0xC0FFEEu);
+  // The reference, with its progress (a long render: the rate shows early).
+  FrameSettings rf = s.job.frame;
+  rf.seed = 0xC0FFEEu;
+  r.set_frame(s.job.scene, s.job.camera, rf);
+  r.render_pass(1);
+  r.reset();
+  double ref_secs = 0;
+  while (r.samples_done() < ref_spp) {
+    r.render_pass(std::min<uint32_t>(64, ref_spp - r.samples_done()));
+    ref_secs += r.stats().last_pass_seconds;
+    if (r.samples_done() % 2048 == 0)
+      std::printf("reference: %u spp, %.2f s (%.1f Msamples/s)\n", r.samples_done(), ref_secs,
+                  double(size) * size * r.samples_done() / ref_secs / 1e6);
+  }
   std::vector<float> ref;
   r.film().read_mean(ref);
   write_pfm(out_dir + "/cloud-ref.pfm", ref, size, size);
@@ -190,6 +203,7 @@ void run_physical(Renderer& r, const std::string& scene, int size, uint32_t ref_
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines reach a log at once (long runs, timeouts)
   CLI::App app{"octocloud figures"};
   const char* env_assets = std::getenv("OCTOCLOUD_ASSETS");
   const std::string assets = env_assets ? env_assets : OC_ASSET_DIR;
