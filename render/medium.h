@@ -67,6 +67,24 @@ OC_HD OC_INLINE double sample_optical_depth(Rng& rng) {
   return -log1p(-u);
 }
 
+// Minimum and maximum of doubles that are never NaN here (plane parameters of a ray with a
+// non-zero component, and finite or infinite bounds): one instruction on both sides (the host's
+// fmin / fmax, with their NaN rules, are library calls: 7% of a physical render's instructions).
+OC_HD OC_INLINE double dmin_nn(double a, double b) {
+#if OC_ON_DEVICE
+  return fmin(a, b);
+#else
+  return b < a ? b : a;
+#endif
+}
+OC_HD OC_INLINE double dmax_nn(double a, double b) {
+#if OC_ON_DEVICE
+  return fmax(a, b);
+#else
+  return b > a ? b : a;
+#endif
+}
+
 // Extinction of each leaf, per world unit.
 struct LeafExtinction {
   float sigma_t;
@@ -108,8 +126,8 @@ struct RayChords {
       if (!moving[k]) continue;
       const double lo = root_min[k] + double(cell[k]) * res;
       const double a = (lo - o[k]) * inv[k], b = (lo + res - o[k]) * inv[k];
-      t_in = fmax(t_in, fmin(a, b));
-      t_out = fmin(t_out, fmax(a, b));
+      t_in = dmax_nn(t_in, dmin_nn(a, b));
+      t_out = dmin_nn(t_out, dmax_nn(a, b));
     }
   }
 };
@@ -148,7 +166,7 @@ struct FreeFlightVisitor {
       return true;
     }
     const double t = t_in + (target - tau) / rate;
-    t_hit = fmin(fmax(t, t_in), t_out);
+    t_hit = dmin_nn(dmax_nn(t, t_in), t_out);
     return false;
   }
 };
