@@ -9,7 +9,8 @@
 //   oc_figures --blocks                                         OC_CUDA_BLOCK sweep
 //   oc_figures --physical [--phys-ref-spp 16384] [--phys-size 1024]   the physical cloud: time to
 //                                                  relMSE 1e-2 / 1e-3, samples/s, scattering
-//                                                  events a path, 1920x1080 passes/s
+//                                                  events a path, 1920x1080 passes/s;
+//     [--phys-ref-seed S] [--phys-ref-only] [--phys-ref-add FILE:SPP ...]: the reference in parts
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -114,8 +115,18 @@ double mean_scatter_events(const Setup& s, int grid, uint32_t spp) {
 
 // The cloud benchmark: the solid bunny at r = 0.01 with coverage density, optical
 // thickness about 20 across, albedo 0.97, g = 0.85, all bounces (bunny-cloud.json).
+// The reference may be rendered in parts (one GPU call has a time limit): each part is an
+// independent render of `ref_spp` samples with its own seed, written as cloud-ref-<seed>.pfm;
+// `ref_add` lists earlier parts ("FILE:SPP"), averaged in by their spp, so the reference holds
+// ref_spp plus their spp samples. With `ref_only` the run stops after writing its part.
+struct PhysicalRef {
+  uint32_t seed = 0xC0FFEEu;
+  std::vector<std::string> add;
+  bool only = false;
+};
+
 void run_physical(Renderer& r, const std::string& scene, int size, uint32_t ref_spp,
-                  const std::string& out_dir, json& out) {
+                  const PhysicalRef& pref, const std::string& out_dir, json& out) {
   Setup s = load_setup(scene, 0, size, size, LightEstimator::ShadowRays);
   r.set_octree(s.tree);
   std::printf("\nPhysical cloud: %s, r=%g %s, %u leaves, coverage %s, %dx%d\n", scene.c_str(),
@@ -123,7 +134,7 @@ void run_physical(Renderer& r, const std::string& scene, int size, uint32_t ref_
               s.tree.coverage.empty() ? "no" : "yes", size, size);
   // The reference, with its progress (a long render: the rate shows early).
   FrameSettings rf = s.job.frame;
-  rf.seed = 0xC0FFEEu;
+  rf.seed = pref.seed;
   r.set_frame(s.job.scene, s.job.camera, rf);
   r.render_pass(1);
   r.reset();
@@ -137,9 +148,34 @@ void run_physical(Renderer& r, const std::string& scene, int size, uint32_t ref_
   }
   std::vector<float> ref;
   r.film().read_mean(ref);
-  write_pfm(out_dir + "/cloud-ref.pfm", ref, size, size);
-  std::printf("reference: %u spp in %.2f s (%.1f Msamples/s)\n", ref_spp, ref_secs,
-              double(size) * size * ref_spp / ref_secs / 1e6);
+  write_pfm(out_dir + "/cloud-ref-" + std::to_string(pref.seed) + ".pfm", ref, size, size);
+  std::printf("reference part: %u spp, seed %u, in %.2f s (%.1f Msamples/s)\n", ref_spp, pref.seed,
+              ref_secs, double(size) * size * ref_spp / ref_secs / 1e6);
+  const double part_ref_secs = ref_secs;
+  uint64_t total_spp = ref_spp;
+  std::vector<double> sum(ref.begin(), ref.end());
+  for (double& v : sum) v *= ref_spp;
+  for (const std::string& a : pref.add) {
+    const size_t colon = a.rfind(':');
+    if (colon == std::string::npos) throw Error("--phys-ref-add expects FILE:SPP, got " + a);
+    const uint32_t spp = uint32_t(std::stoul(a.substr(colon + 1)));
+    int w = 0, h = 0;
+    const std::vector<float> part = read_pfm(a.substr(0, colon), w, h);
+    if (w != size || h != size) throw Error(a + ": not " + std::to_string(size) + " square");
+    for (size_t i = 0; i < sum.size(); ++i) sum[i] += double(part[i]) * spp;
+    total_spp += spp;
+    std::printf("reference: added %s (%u spp)\n", a.c_str(), spp);
+  }
+  for (size_t i = 0; i < sum.size(); ++i) ref[i] = float(sum[i] / double(total_spp));
+  std::printf("reference: %llu spp in all\n", (unsigned long long)total_spp);
+  if (pref.only) {
+    out["physical_reference_part"] = {
+        {"seed", pref.seed},
+        {"spp", ref_spp},
+        {"seconds", part_ref_secs},
+        {"samples_per_second", double(size) * size * ref_spp / part_ref_secs}};
+    return;
+  }
   FrameSettings f = s.job.frame;
   f.seed = 7;
   r.set_frame(s.job.scene, s.job.camera, f);
@@ -149,7 +185,7 @@ void run_physical(Renderer& r, const std::string& scene, int size, uint32_t ref_
   uint32_t s2 = 0, s3 = 0, next = 1;
   json curve;
   std::printf("%8s %12s %12s\n", "spp", "seconds", "relMSE");
-  while (r.samples_done() < ref_spp / 4) {
+  while (r.samples_done() < total_spp / 4) {
     while (r.samples_done() < next) {
       r.render_pass(std::min<uint32_t>(64, next - r.samples_done()));
       secs += r.stats().last_pass_seconds;
@@ -188,8 +224,8 @@ void run_physical(Renderer& r, const std::string& scene, int size, uint32_t ref_
               t[25] * 1e3, 1.0 / t[25]);
   out["physical"] = {{"scene", scene},
                      {"size", size},
-                     {"reference_spp", ref_spp},
-                     {"reference_seconds", ref_secs},
+                     {"reference_spp", total_spp},
+                     {"reference_part_seconds", part_ref_secs},
                      {"t_1e-2", t2},
                      {"spp_1e-2", s2},
                      {"t_1e-3", t3},
@@ -244,6 +280,10 @@ int main(int argc, char** argv) {
   app.add_flag("--physical", physical, "the physical cloud scene (assets/scenes/bunny-cloud.json)");
   app.add_option("--phys-ref-spp", phys_ref_spp);
   app.add_option("--phys-size", phys_size);
+  PhysicalRef pref;
+  app.add_option("--phys-ref-seed", pref.seed, "seed of this run's reference part");
+  app.add_option("--phys-ref-add", pref.add, "earlier reference parts, FILE:SPP (repeatable)");
+  app.add_flag("--phys-ref-only", pref.only, "stop after writing the reference part");
   CLI11_PARSE(app, argc, argv);
   fig7_h = fig7_w * 3 / 4;
   try {
@@ -509,7 +549,8 @@ int main(int argc, char** argv) {
       }
     }
     if (physical)
-      run_physical(*r, assets + "/scenes/bunny-cloud.json", phys_size, phys_ref_spp, out_dir, out);
+      run_physical(*r, assets + "/scenes/bunny-cloud.json", phys_size, phys_ref_spp, pref, out_dir,
+                   out);
     std::ofstream(out_dir + "/figures.json") << out.dump(2) << "\n";
   } catch (const Error& e) {
     std::fprintf(stderr, "oc_figures: %s\n", e.what());
