@@ -53,6 +53,10 @@ double parse_decimal(const std::string& flag, const std::string& text);
 // The shortest %.Ng (N <= 17) that strtod reads back to v exactly ("0.02", not 0.0200000000000).
 std::string decimal_text(double v);
 
+// v rounded to `digits` significant decimal digits, as the double that decimal reads as
+// (0.0199999996 -> 0.02): what the viewer's resolution slider sets, so a command line repeats it.
+double round_to_digits(double v, int digits);
+
 // "x,y,z" -> Vec3, "WxH" -> width, height; throw oc::Error naming the flag on bad input.
 Vec3 parse_vec3(const std::string& flag, const std::string& text);
 void parse_size(const std::string& text, int& width, int& height);

@@ -258,6 +258,12 @@ std::string decimal_text(double v) {
   return s;
 }
 
+double round_to_digits(double v, int digits) {
+  char s[40];
+  std::snprintf(s, sizeof s, "%.*g", std::clamp(digits, 1, 17), v);
+  return std::strtod(s, nullptr);
+}
+
 Vec3 parse_vec3(const std::string& flag, const std::string& text) {
   Vec3 v;
   std::stringstream s(text);

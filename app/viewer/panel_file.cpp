@@ -119,9 +119,7 @@ void resolution_field(ViewSettings& s, const PanelInfo& info, PanelActions& a) {
   if (ImGui::SliderFloat("resolution", &r, finest < 1.0f ? finest : 0.999f, 1.0f, "",
                          ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp |
                              ImGuiSliderFlags_NoRoundToFormat)) {
-    char snapped[32];
-    std::snprintf(snapped, sizeof snapped, "%.3g", double(r));
-    s.resolution = std::strtod(snapped, nullptr);
+    s.resolution = round_to_digits(double(r), 3);
   }
   if (ImGui::IsItemDeactivatedAfterEdit()) a.rebuild = true;  // build once, on release
   if (!problem.empty()) {

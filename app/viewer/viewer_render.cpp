@@ -103,7 +103,9 @@ bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interactin
   const bool reduced = applied_.frame.width != std::min(fw, max_texture_size()) ||
                        applied_.frame.height != std::min(fh, max_texture_size());
   const uint32_t target = reduced ? std::min<uint32_t>(1, s.target_spp) : s.target_spp;
-  if (has_octree_ && !s.paused && samples_done_ < target && !settle) {
+  // Settling holds back only a pass that would run on the worker past this frame's capture; a
+  // pass on this thread ends (and is tone-mapped) before it.
+  if (has_octree_ && !s.paused && samples_done_ < target && !(settle && async_passes_)) {
     start_pass(target);
     // A pass on this thread (CUDA, --frames) is done: tone-map it now, so that this frame shows
     // it (the tone map before the pass would show it one frame late).

@@ -20,6 +20,7 @@ work=$(mktemp -d /tmp/oc-gui-test.XXXXXX)
 # OC_GUI_KEEP=1 keeps the images for a look.
 trap 'if [ -n "${OC_GUI_KEEP:-}" ]; then echo "images kept in $work"; else rm -rf "$work"; fi' EXIT
 cd "$work" || exit 1
+export XDG_STATE_HOME="$work/state"  # the viewer's recent-models file, not into ~
 xvfb() { xvfb-run -a -s "-screen 0 1280x800x24" "$@"; }
 # The fixed start state of every run: CPU, small, 2 samples per pixel.
 common=(--backend cpu --size 480x360 --spp 2)

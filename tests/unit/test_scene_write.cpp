@@ -113,6 +113,15 @@ TEST(SceneWrite, DecimalTextAndParse) {
     EXPECT_EQ(parse_decimal("x", decimal_text(v)), v) << decimal_text(v);
 }
 
+TEST(SceneWrite, SliderValuesSnapToShortDecimals) {
+  // The float slider's 0.02 is 0.0199999996 (8,047 bunny leaves, not --res 0.02's 8,046).
+  EXPECT_NE(double(0.02f), 0.02);
+  EXPECT_EQ(round_to_digits(double(0.02f), 3), 0.02);
+  EXPECT_EQ(round_to_digits(double(0.0123456f), 3), 0.0123);
+  EXPECT_EQ(decimal_text(round_to_digits(double(0.00731f), 3)), "0.00731");
+  EXPECT_EQ(decimal_text(1e-5), "1e-05");  // not "0.0000"
+}
+
 TEST(SceneWrite, RenderCommandQuotes) {
   EXPECT_EQ(render_command("/bin/oc", "/a b/it's.json", 16, "x.png"),
             "'/bin/oc' render --scene '/a b/it'\\''s.json' --spp 16 --out 'x.png'");
