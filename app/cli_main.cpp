@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "app/cli.h"
+#include "app/image_io.h"
 #include "base/check.h"
 
 namespace oc {
@@ -59,7 +60,8 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
 #else
     const char* cuda = "no";
 #endif
-    std::cout << "octocloud 0.1\ncuda: " << cuda << "\nviewer: " << (viewer ? "yes" : "no") << "\n";
+    std::cout << "octocloud 0.1\ncuda: " << cuda << "\nviewer: " << (viewer ? "yes" : "no")
+              << "\nopenexr: " << (have_openexr() ? "yes" : "no") << "\n";
     return 0;
   }
   if (app.get_subcommands().empty()) {

@@ -296,5 +296,15 @@ else
   fail=$((fail + 1)); echo "FAIL: cmake --install: $(tail -3 "$tmp/install.log")"
 fi
 
+# .exr: written where the build has OpenEXR (--version says so), else refused in one line.
+if "$bin" --version | grep -q "openexr: yes"; then
+  expect_ok ".exr output" render --model "$bunny" --out "$tmp/x.exr" "${small[@]}"
+  check ".exr written" test -s "$tmp/x.exr"
+else
+  expect_error ".exr without OpenEXR" "no OpenEXR" render --model "$bunny" --out "$tmp/x.exr" "${small[@]}"
+fi
+# --res is a decimal number; other text is refused naming the flag.
+expect_error "resolution not a number" "--res expects a number" render --model "$bunny" --res 0.02x --out "$tmp/a.png" "${small[@]}"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
