@@ -71,7 +71,7 @@ oc_layer(oc_base base)
 oc_layer(oc_mesh mesh SOURCES mesh/input_limits.cpp mesh/mesh_load.cpp mesh/mesh_obj.cpp mesh/mesh_ply.cpp
          DEPS oc_base LINK ZLIB::ZLIB)
 # The sparse octree: voxelisation, solid fill, flattening, the parametric traversal.
-oc_layer(oc_octree octree SOURCES octree/bricks.cpp octree/build.cpp octree/coverage.cpp
+oc_layer(oc_octree octree SOURCES octree/bricks.cpp octree/build.cpp octree/build_pipeline_cpu.cpp octree/coverage.cpp
          octree/leaf_boundary.cpp octree/resolution_budget.cpp octree/solid_fill.cpp
          DEPS oc_mesh LINK TBB::tbb)
 # Scene, camera, integrators, the renderer interface and the CPU backend.
@@ -81,7 +81,7 @@ oc_layer(oc_render render SOURCES render/camera.cpp render/cpu_renderer.cpp rend
 
 # The CUDA backend (same kernels as the CPU, launched on the GPU).
 if(OC_HAVE_CUDA)
-  oc_layer(oc_render_cuda render/cuda SOURCES render/cuda/cuda_renderer.cu render/cuda/trace_rays.cu
+  oc_layer(oc_render_cuda render/cuda SOURCES render/cuda/cuda_renderer.cu render/cuda/octree_build_cuda.cu render/cuda/trace_rays.cu
            DEPS oc_render LINK CUDA::cudart_static)
   target_compile_options(oc_render_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo -Xptxas=-warn-spills --resource-usage>
                                          $<$<AND:$<COMPILE_LANGUAGE:CUDA>,$<CONFIG:Debug>>:-G>)

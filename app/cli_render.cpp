@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "app/atomic_file.h"
+#include "app/backend_octree.h"
 #include "app/cli.h"
 #include "app/image_io.h"
 #include "app/progress.h"
@@ -99,11 +100,13 @@ int run_render(const RenderFlags& f) {
                     frame_bytes(job));
   ProgressBar build_bar("octree");
   job.build.progress = [&](float x) { build_bar.update(x * 100.0, 100.0); };
-  const Octree tree = build_octree(mesh, job.build);
+  // On the GPU (left in device memory) for the CUDA renderer, else on the CPU.
+  const BackendOctree built = build_octree_for(*renderer, mesh, job.build);
+  const Octree& tree = built.tree;  // the header and counts; arrays only for a CPU build
   build_bar.finish();
   std::cerr << "octree: depth " << tree.header.depth << ", " << tree.header.node_count << " nodes, "
-            << tree.header.leaf_count << " leaves, " << tree.bytes() << " bytes, built in "
-            << tree.build_seconds << " s\n";
+            << tree.header.leaf_count << " leaves, " << built.bytes() << " bytes, built in "
+            << tree.build_seconds << " s (" << built.note << ")\n";
 
   std::cerr << note << "\n";  // after the input is known good: an error stays one line
   // The light cache costs leaves x samples shadow traversals up front; shadow rays cost about
@@ -130,8 +133,8 @@ int run_render(const RenderFlags& f) {
     const uint32_t samples = std::max<uint32_t>(1, job.scene.light_cache_samples);
     const double cache_bytes =
         double(tree.header.leaf_count) * 4.0 * (1.0 + double((samples + 63) / 64));
-    const double used = double(mesh_bytes(mesh)) + double(tree.bytes()) +
-                        double(tree.coverage_bytes()) + double(frame_bytes(job));
+    const double used = double(mesh_bytes(mesh)) + double(built.bytes()) +
+                        double(built.coverage_bytes()) + double(frame_bytes(job));
     if (used + cache_bytes > job.max_memory_mb * 1048576.0) {
       std::ostringstream m;
       m << "the light cache (" << tree.header.leaf_count << " leaves x " << samples
@@ -143,7 +146,7 @@ int run_render(const RenderFlags& f) {
       throw Error(m.str());
     }
   }
-  renderer->set_octree(tree);
+  built.install(*renderer);
   renderer->set_frame(job.scene, job.camera, job.frame);
 
   // Passes of a few samples each: a progress bar, bounded work per call, and the points where
@@ -205,8 +208,9 @@ int run_render(const RenderFlags& f) {
                      {"depth", tree.header.depth},
                      {"nodes", tree.header.node_count},
                      {"leaves", tree.header.leaf_count},
-                     {"bytes", tree.bytes()},
-                     {"coverage_bytes", tree.coverage_bytes()},
+                     {"bytes", built.bytes()},
+                     {"coverage_bytes", built.coverage_bytes()},
+                     {"built_on", built.on_device ? "gpu" : "cpu"},
                      {"build_seconds", tree.build_seconds},
                      {"root_min", vec_json(tree.header.root_min)},
                      {"root_size", tree.header.root_size}};

@@ -26,3 +26,10 @@ if(OC_NANOVDB_INCLUDE)
 else()
   message(STATUS "octocloud: nanovdb/NanoVDB.h not found (apt-get install libnanovdb-dev), no oc_trav_bench")
 endif()
+
+# The GPU octree build's time against the CPU builder (CUDA events, medians after a warm-up).
+if(OC_HAVE_CUDA)
+  add_executable(oc_gpu_build_bench gpu/oc_gpu_build_bench.cpp)
+  target_link_libraries(oc_gpu_build_bench PRIVATE oc_app)
+  target_compile_definitions(oc_gpu_build_bench PRIVATE OC_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+endif()

@@ -14,7 +14,7 @@
 #include "base/enum_names.h"
 #include "octree/morton.h"
 #include "octree/resolution_budget.h"
-#include "octree/tri_box.h"
+#include "octree/voxelize_triangle.h"
 
 namespace oc {
 
@@ -29,123 +29,6 @@ std::string format_mib(double bytes) {
 
 void throw_if_cancelled(const std::atomic<bool>* cancel) {
   if (cancel && cancel->load(std::memory_order_relaxed)) throw Error("octree build cancelled");
-}
-
-// Integer cell range [lo, hi] of the closed cells that touch the interval [a, b] (cell units:
-// cell i spans [i, i + 1]).
-inline void cell_range(double a, double b, uint32_t cells, int64_t& lo, int64_t& hi) {
-  lo = std::max<int64_t>(int64_t(std::ceil(a)) - 1, 0);
-  hi = std::min<int64_t>(int64_t(std::floor(b)), int64_t(cells) - 1);
-}
-
-inline void include(double x, double& lo, double& hi) {
-  lo = std::fmin(lo, x);
-  hi = std::fmax(hi, x);
-}
-
-// Range along axis v of the points p0..p(n-1) (a polygon or a segment, its edges closed) whose
-// coordinate along axis u lies in [u0, u1]. Empty (lo > hi) when none does.
-inline void slab_extent(const Vec3d* p, int n, int u, int v, double u0, double u1, double& lo,
-                        double& hi) {
-  lo = INFINITY;
-  hi = -INFINITY;
-  for (int i = 0; i < n; ++i) {
-    const Vec3d& a = p[i];
-    const Vec3d& b = p[(i + 1) % n];
-    if (a[u] >= u0 && a[u] <= u1) include(a[v], lo, hi);
-    if (a[u] == b[u]) continue;
-    for (double line : {u0, u1}) {
-      if ((a[u] - line) * (b[u] - line) < 0.0)
-        include(a[v] + (line - a[u]) / (b[u] - a[u]) * (b[v] - a[v]), lo, hi);
-    }
-  }
-}
-
-// Emits the Morton codes of all leaf cells that triangle (a, b, c) overlaps. Coordinates are in
-// cell units relative to the root's minimum corner, so every cell face is an exact integer plane
-// and a triangle lying on one is seen by the cells on both sides. The loop runs over slabs along
-// u, the part of the projected triangle inside each slab along v, and the plane's extent inside
-// each column along w (the normal's dominant axis): the work is proportional to the cells near the
-// triangle, also for long slivers. A degenerate triangle (zero area) is its longest edge.
-template <class Emit>
-void voxelize_triangle(const Vec3d& a, const Vec3d& b, const Vec3d& c, uint32_t cells,
-                       Emit&& emit) {
-  const Vec3d lo = vmin(a, vmin(b, c)), hi = vmax(a, vmax(b, c));
-  int64_t r0[3], r1[3];
-  for (int k = 0; k < 3; ++k) cell_range(lo[k], hi[k], cells, r0[k], r1[k]);
-  if (r0[0] > r1[0] || r0[1] > r1[1] || r0[2] > r1[2]) return;
-  const Vec3d half(0.5);
-  auto test = [&](int64_t x, int64_t y, int64_t z) {
-    const Vec3d center(x + 0.5, y + 0.5, z + 0.5);
-    if (tri_box_overlap(center, half, a, b, c))
-      emit(morton_encode(uint32_t(x), uint32_t(y), uint32_t(z)));
-  };
-  auto dominant = [](const Vec3d& d) {
-    const Vec3d m(std::fabs(d.x), std::fabs(d.y), std::fabs(d.z));
-    return m.x >= m.y ? (m.x >= m.z ? 0 : 2) : (m.y >= m.z ? 1 : 2);
-  };
-  const Vec3d n = cross(b - a, c - a);
-  const bool flat = n.x == 0.0 && n.y == 0.0 && n.z == 0.0;
-  Vec3d poly[3] = {a, b, c};
-  int count = 3;
-  if (flat) {  // the longest edge holds every point of a zero-area triangle
-    const double ab = dot(b - a, b - a), bc = dot(c - b, c - b), ca = dot(a - c, a - c);
-    if (bc >= ab && bc >= ca)
-      poly[0] = b, poly[1] = c;
-    else if (ca >= ab)
-      poly[0] = c, poly[1] = a;
-    count = 2;
-  }
-  const Vec3d seg = poly[1] - poly[0];
-  const int w = flat ? dominant(seg) : dominant(n);
-  const int u = (w + 1) % 3, v = (w + 2) % 3;
-  const double d = dot(n, a);  // plane: n . p = d
-  int64_t cell[3];
-  for (int64_t iu = r0[u]; iu <= r1[u]; ++iu) {
-    double v_lo, v_hi;
-    slab_extent(poly, count, u, v, double(iu), double(iu + 1), v_lo, v_hi);
-    if (v_lo > v_hi) continue;
-    int64_t v0, v1;
-    cell_range(v_lo, v_hi, cells, v0, v1);
-    v0 = std::max(v0, r0[v]);
-    v1 = std::min(v1, r1[v]);
-    for (int64_t iv = v0; iv <= v1; ++iv) {
-      double wmin = INFINITY, wmax = -INFINITY;
-      if (!flat) {
-        for (int corner = 0; corner < 4; ++corner) {
-          const double pu = double(iu + (corner & 1)), pv = double(iv + (corner >> 1));
-          include((d - n[u] * pu - n[v] * pv) / n[w], wmin, wmax);
-        }
-      } else {
-        // The segment's part over the column [iu, iu+1] x [iv, iv+1], by slab clipping.
-        double t0 = 0.0, t1 = 1.0;
-        for (int k : {u, v}) {
-          const double lo_k = double(k == u ? iu : iv), hi_k = lo_k + 1.0;
-          if (seg[k] == 0.0) {
-            if (poly[0][k] < lo_k || poly[0][k] > hi_k) t1 = -1.0;
-            continue;
-          }
-          double ta = (lo_k - poly[0][k]) / seg[k], tb = (hi_k - poly[0][k]) / seg[k];
-          if (ta > tb) std::swap(ta, tb);
-          t0 = std::fmax(t0, ta);
-          t1 = std::fmin(t1, tb);
-        }
-        if (t0 > t1) continue;
-        include(poly[0][w] + t0 * seg[w], wmin, wmax);
-        include(poly[0][w] + t1 * seg[w], wmin, wmax);
-      }
-      int64_t w0, w1;
-      cell_range(std::fmax(wmin, lo[w]), std::fmin(wmax, hi[w]), cells, w0, w1);
-      w0 = std::max(w0, r0[w]);
-      w1 = std::min(w1, r1[w]);
-      cell[u] = iu;
-      cell[v] = iv;
-      for (int64_t iw = w0; iw <= w1; ++iw) {
-        cell[w] = iw;
-        test(cell[0], cell[1], cell[2]);
-      }
-    }
-  }
 }
 
 // Peak scratch of leaf_coverage (octree/coverage.cpp) in bytes, for `leaves` leaves at leaf edge r
@@ -215,7 +98,7 @@ LeafGrid leaf_grid(const OctreeHeader& h) {
   return LeafGrid{h.root_min, h.resolution, 1u << h.depth};
 }
 
-NormalizedMesh normalize_mesh(const Mesh& mesh) {
+MeshFrame mesh_frame(const Mesh& mesh) {
   OC_CHECK(!mesh.positions.empty());
   Vec3d lo(INFINITY), hi(-INFINITY);
   for (const Vec3& p : mesh.positions) {
@@ -226,9 +109,19 @@ NormalizedMesh normalize_mesh(const Mesh& mesh) {
   const double extent = max_component(ext);
   if (!(extent > 0.0) || !std::isfinite(extent))
     throw Error(mesh.source + ": the model has zero or non-finite extent");
+  MeshFrame f;
+  f.lo = lo;
+  f.hi = hi;
+  f.center = (lo + hi) * 0.5;
+  f.scale = 1.0 / extent;
+  return f;
+}
+
+NormalizedMesh normalize_mesh(const Mesh& mesh) {
+  const MeshFrame f = mesh_frame(mesh);
   NormalizedMesh out;
-  out.file_center = (lo + hi) * 0.5;
-  out.scale = 1.0 / extent;
+  out.file_center = f.center;
+  out.scale = f.scale;
   out.triangles = &mesh.triangles;
   out.positions.resize(mesh.positions.size());
   for (size_t i = 0; i < mesh.positions.size(); ++i)
@@ -302,12 +195,18 @@ OctreeEstimate estimate_octree(const NormalizedMesh& mesh, const BuildOptions& o
   return e;
 }
 
-Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
-  const auto t_start = std::chrono::steady_clock::now();
+OctreeHeader octree_header_for(const BuildOptions& opt) {
+  OctreeHeader h;
+  h.depth = depth_for_resolution(opt.resolution);
+  h.resolution = opt.resolution;
+  h.root_size = std::ldexp(opt.resolution, int(h.depth));
+  h.root_min = Vec3d(-0.5 * h.root_size);
+  return h;
+}
+
+void check_octree_budget(const NormalizedMesh& nm, const BuildOptions& opt) {
   const uint32_t depth = depth_for_resolution(opt.resolution);
   if (!(opt.max_octree_mb > 0.0)) throw Error("the octree memory budget must be positive");
-  validate_mesh(mesh);
-  const NormalizedMesh nm = normalize_mesh(mesh);
   const OctreeEstimate est = estimate_octree(nm, opt);
   const double budget = opt.max_octree_mb * 1048576.0;
   if (double(est.bytes) > budget) {
@@ -327,17 +226,24 @@ Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
     if (opt.budget_note.empty()) s << " (or raise --max-octree-mb)";
     throw Error(s.str());
   }
+}
+
+Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const uint32_t depth = depth_for_resolution(opt.resolution);
+  if (!(opt.max_octree_mb > 0.0)) throw Error("the octree memory budget must be positive");
+  validate_mesh(mesh);
+  const NormalizedMesh nm = normalize_mesh(mesh);
+  check_octree_budget(nm, opt);
+  const double budget = opt.max_octree_mb * 1048576.0;
   const uint64_t max_codes = budget / 8.0 >= 1.8e19 ? UINT64_MAX : uint64_t(budget / 8.0);
 
   Octree tree;
   tree.fill = opt.fill;
   tree.file_center = nm.file_center;
   tree.scale = nm.scale;
+  tree.header = octree_header_for(opt);
   OctreeHeader& h = tree.header;
-  h.depth = depth;
-  h.resolution = opt.resolution;
-  h.root_size = std::ldexp(opt.resolution, int(depth));
-  h.root_min = Vec3d(-0.5 * h.root_size);
   const uint32_t cells = 1u << depth;
 
   // Vertices in cell units relative to the root's minimum corner (cell i spans [i, i + 1]).

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "mesh/mesh.h"
+#include "octree/coverage_votes.h"
 #include "octree/octree.h"
 
 namespace oc {
@@ -35,6 +36,15 @@ struct NormalizedMesh {
 };
 NormalizedMesh normalize_mesh(const Mesh& mesh);
 
+// The normalisation normalize_mesh applies (world = (file - center) * scale) and the mesh's box
+// in file units, as doubles. Throws oc::Error for a zero or non-finite extent.
+struct MeshFrame {
+  Vec3d lo, hi;  // file units
+  Vec3d center;
+  double scale = 1.0;
+};
+MeshFrame mesh_frame(const Mesh& mesh);
+
 struct OctreeEstimate {
   uint32_t depth = 0;
   double root_size = 1.0;
@@ -45,6 +55,14 @@ struct OctreeEstimate {
 // Depth for a resolution (throws oc::Error for a resolution <= 0, NaN, infinite or too fine).
 uint32_t depth_for_resolution(double resolution);
 OctreeEstimate estimate_octree(const NormalizedMesh& mesh, const BuildOptions& options);
+
+// The header of the octree build_octree makes for these options, before its leaves are known:
+// depth, resolution, root box (node and leaf counts 0). Throws oc::Error for a bad resolution.
+OctreeHeader octree_header_for(const BuildOptions& options);
+
+// Throws oc::Error for a budget <= 0, or when the estimate is over the budget (the message gives
+// the estimated size and the finest resolution that fits, octree/resolution_budget.h).
+void check_octree_budget(const NormalizedMesh& mesh, const BuildOptions& options);
 
 // Throws oc::Error for bad options, for an estimate over the budget (the message gives the
 // estimated size and the finest resolution that fits, octree/resolution_budget.h), or when
@@ -68,9 +86,6 @@ LeafGrid leaf_grid(const OctreeHeader& header);
 // axes with a majority vote (robust to small holes in open meshes). Host memory.
 std::vector<uint64_t> interior_cells(const NormalizedMesh& mesh, const LeafGrid& grid,
                                      const std::atomic<bool>* cancel);
-
-// Sub-cells per leaf edge for the coverage (k; k^3 = 64 samples a leaf).
-constexpr uint32_t kCoverageSubdivisions = 4;
 
 // Coverage of each leaf (leaf_codes[i], Morton codes of leaf cells, any set of cells), the rule a
 // GPU builder must follow to match it byte for byte:

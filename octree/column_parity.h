@@ -25,6 +25,7 @@
 
 #include "base/vec3.h"
 #include "octree/build.h"
+#include "octree/column_parity_vote.h"
 
 namespace oc {
 
@@ -82,17 +83,6 @@ void for_each_column(const std::vector<Crossing>& all, size_t s, size_t e, F&& f
     f(s, t);
     s = t;
   }
-}
-
-// Samples k (centre k + 0.5) strictly between crossings a <= b: [k0, k1], empty when k0 > k1.
-inline void samples_between(double a, double b, int64_t& k0, int64_t& k1) {
-  k0 = int64_t(std::floor(a - 0.5)) + 1;
-  k1 = int64_t(std::ceil(b - 0.5)) - 1;
-}
-
-// The vote: inside votes of the axes that did not abstain, out of `valid` (0..3).
-constexpr bool majority_inside(int inside, int valid) {
-  return valid > 0 && 2 * inside > valid;
 }
 
 }  // namespace oc

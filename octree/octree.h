@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,22 @@ struct OctreeView {
   uint32_t brick_base = 0;  // node index of brick 0 (the first node at level depth-2)
 };
 
+// A built octree's arrays by pointer, in one memory (host, or device where the GPU build left
+// them: render/cuda/octree_build_cuda.h); the owner keeps them alive. What a renderer copies
+// within its own memory, and what the stats read (the header and the counts).
+struct OctreeArrays {
+  OctreeHeader header;
+  Fill fill = Fill::Shell;
+  uint32_t brick_base = 0, brick_count = 0;
+  Vec3d file_center{};
+  double scale = 1.0;
+  const OctreeNode* nodes = nullptr;     // header.node_count
+  const OctreeBrick* bricks = nullptr;   // brick_count
+  const uint64_t* leaf_codes = nullptr;  // header.leaf_count
+  const uint8_t* coverage = nullptr;     // header.leaf_count, or null when not built
+  uint64_t peak_bytes = 0;               // the build's peak memory (budget accounting)
+};
+
 // Host-side octree with what the builder knows besides the nodes.
 struct Octree {
   OctreeHeader header;
@@ -82,6 +99,9 @@ struct Octree {
   // Normalisation applied to the mesh: world = (file - file_center) * scale.
   Vec3d file_center{};
   double scale = 1.0;
+  // The same arrays in device memory where the GPU build left them (its owner kept alive through
+  // this pointer), or null: a CUDA renderer copies them within the device instead of uploading.
+  std::shared_ptr<const OctreeArrays> device;
 
   OctreeView view() const { return OctreeView{header, nodes.data(), bricks.data(), brick_base}; }
   size_t bytes() const { return nodes.size() * sizeof(OctreeNode); }           // the node array

@@ -11,100 +11,26 @@
 
 #include "base/check.h"
 #include "octree/build.h"
+#include "octree/column_crossings.h"
 #include "octree/column_parity.h"
 #include "octree/morton.h"
 
 namespace oc {
 
-namespace {
-
-// Edge function of the canonical edge (lower vertex index first), so both triangles sharing an
-// edge evaluate the same rounded number and the top-left rule counts a column on it once.
-inline double edge_function(const double* pa, const double* pb, double pu, double pv) {
-  return (pb[0] - pa[0]) * (pv - pa[1]) - (pb[1] - pa[1]) * (pu - pa[0]);
-}
-
-// A projected triangle, set up once for point tests with the top-left rule: p[i] are (u, v) of
-// the vertices, id[i] their mesh indices.
-struct Projected {
-  const double* from[3];  // edge k's canonical end points (lower mesh index first)
-  const double* to[3];
-  bool forward[3];  // the triangle walks edge k (k -> k + 1) in canonical direction
-  bool own[3];      // edge k owns the points on it (top-left rule, for this orientation)
-  double area;      // signed, twice the projected area
-};
-
-// False for a zero-area projection (no column crosses it).
-inline bool project(const double p[3][2], const uint32_t id[3], Projected& t) {
-  // Orientation from the signed area.
-  t.area = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
-  if (t.area == 0.0) return false;
-  for (int k = 0; k < 3; ++k) {
-    const int i = k, j = (k + 1) % 3;
-    t.forward[k] = id[i] < id[j];
-    t.from[k] = t.forward[k] ? p[i] : p[j];
-    t.to[k] = t.forward[k] ? p[j] : p[i];
-    // Direction of the edge as the triangle walks it (i -> j); for a clockwise triangle the walk
-    // direction flips, and so does ownership.
-    const double du = p[j][0] - p[i][0], dv = p[j][1] - p[i][1];
-    const bool owns = dv > 0.0 || (dv == 0.0 && du < 0.0);
-    t.own[k] = t.area > 0.0 ? owns : !owns;
-  }
-  return true;
-}
-
-// Point (pu, pv) inside the projected triangle, with its barycentric weights.
-inline bool inside_2d(const Projected& t, double pu, double pv, double& b0, double& b1,
-                      double& b2) {
-  double e[3];
-  const double s = t.area > 0.0 ? 1.0 : -1.0;
-  for (int k = 0; k < 3; ++k) {
-    const double f = edge_function(t.from[k], t.to[k], pu, pv);
-    e[k] = t.forward[k] ? f : -f;
-    const double ek = e[k] * s;
-    if (ek < 0.0 || (ek == 0.0 && !t.own[k])) return false;
-  }
-  // Barycentric weights of the vertex opposite each edge.
-  b0 = e[1] / t.area;
-  b1 = e[2] / t.area;
-  b2 = e[0] / t.area;
-  return true;
-}
-
-}  // namespace
-
 void centre_range(const Lattice& lat, const std::array<uint32_t, 3>& tri, int axis, int64_t& i0,
                   int64_t& i1) {
-  const double a = lat.p[tri[0]][axis], b = lat.p[tri[1]][axis], c = lat.p[tri[2]][axis];
-  i0 = std::max<int64_t>(lat.lo[axis], int64_t(std::ceil(std::min({a, b, c}) - 0.5)));
-  i1 = std::min<int64_t>(lat.hi[axis], int64_t(std::floor(std::max({a, b, c}) - 0.5)));
+  centre_range_of(lat.p[tri[0]][axis], lat.p[tri[1]][axis], lat.p[tri[2]][axis], lat.lo[axis],
+                  lat.hi[axis], i0, i1);
 }
 
 void triangle_crossings(const Lattice& lat, const std::array<uint32_t, 3>& tri, int w,
                         int64_t iu_lo, int64_t iu_hi, std::vector<Crossing>& out) {
-  const int u = (w + 1) % 3, v = (w + 2) % 3;
   const uint32_t id[3] = {tri[0], tri[1], tri[2]};
-  double q[3][2];
-  double qw[3];
-  for (int k = 0; k < 3; ++k) {
-    q[k][0] = lat.p[id[k]][u];
-    q[k][1] = lat.p[id[k]][v];
-    qw[k] = lat.p[id[k]][w];
-  }
-  // Column centres (i + 0.5) inside the projected bounding box.
-  int64_t i0, i1, j0, j1;
-  centre_range(lat, tri, u, i0, i1);
-  centre_range(lat, tri, v, j0, j1);
-  i0 = std::max(i0, iu_lo);
-  i1 = std::min(i1, iu_hi);
-  Projected t;
-  if (i0 > i1 || j0 > j1 || !project(q, id, t)) return;
-  for (int64_t i = i0; i <= i1; ++i)
-    for (int64_t j = j0; j <= j1; ++j) {
-      double l0, l1, l2;
-      if (!inside_2d(t, i + 0.5, j + 0.5, l0, l1, l2)) continue;
-      out.push_back({lat.column(w, i, j), l0 * qw[0] + l1 * qw[1] + l2 * qw[2]});
-    }
+  const Vec3d p[3] = {lat.p[id[0]], lat.p[id[1]], lat.p[id[2]]};
+  triangle_column_crossings(p, id, w, lat.lo, lat.hi, iu_lo, iu_hi,
+                            [&](int64_t iu, int64_t iv, double depth) {
+                              out.push_back({lat.column(w, iu, iv), depth});
+                            });
 }
 
 Lattice make_lattice(const NormalizedMesh& mesh, const LeafGrid& grid, uint32_t subdivisions) {

@@ -10,7 +10,8 @@
 //   (may run asynchronously) double timed(f);                          runs f, waits for its
 //   kernels, returns seconds void synchronize();                       waits for every kernel so
 //   far void upload(Buffer<T>&, const std::vector<T>&, what), download(const Buffer<T>&,
-//   std::vector<T>&), copy_to_host(const Buffer<T>&, T* host, count), fill_zero(Buffer<T>&) bool
+//   std::vector<T>&), copy_to_host(const Buffer<T>&, T* host, count), fill_zero(Buffer<T>&),
+//   (device memory only) copy_within(Buffer<T>&, const T* same_memory, count, what) bool
 //   custom_pass(params, film, first, spp);  true when it rendered the pass its own way
 #pragma once
 
@@ -93,6 +94,12 @@ class BackendRenderer final : public Renderer {
   // every upload succeeded, so a tree that does not fit (out of GPU memory) leaves the old
   // octree rendering.
   void set_octree(const Octree& tree) override {
+    if constexpr (!Device::kHostMemory) {
+      if (tree.device) {  // built on this device: a copy within it
+        set_resident_octree(*tree.device);
+        return;
+      }
+    }
     typename Device::template Buffer<OctreeNode> nodes;
     typename Device::template Buffer<OctreeBrick> bricks;
     typename Device::template Buffer<uint64_t> leaf_codes;
@@ -116,6 +123,35 @@ class BackendRenderer final : public Renderer {
     have_tree_ = true;
     cache_valid_ = false;
     film_.clear();
+  }
+
+  bool set_resident_octree(const OctreeArrays& tree) override {
+    if constexpr (Device::kHostMemory) {
+      (void)tree;
+      return false;
+    } else {
+      typename Device::template Buffer<OctreeNode> nodes;
+      typename Device::template Buffer<OctreeBrick> bricks;
+      typename Device::template Buffer<uint64_t> leaf_codes;
+      typename Device::template Buffer<uint8_t> coverage;
+      dev_.copy_within(nodes, tree.nodes, tree.brick_base, "the octree's node array");
+      dev_.copy_within(bricks, tree.bricks, tree.brick_count, "the octree's bricks");
+      dev_.copy_within(leaf_codes, tree.leaf_codes, tree.header.leaf_count, "the leaf codes");
+      if (tree.coverage)
+        dev_.copy_within(coverage, tree.coverage, tree.header.leaf_count, "the leaf coverage");
+      dev_.synchronize();
+      nodes_.swap(nodes);
+      bricks_.swap(bricks);
+      leaf_codes_.swap(leaf_codes);
+      coverage_.swap(coverage);
+      have_coverage_ = tree.coverage != nullptr;
+      header_ = tree.header;
+      brick_base_ = tree.brick_base;
+      have_tree_ = true;
+      cache_valid_ = false;
+      film_.clear();
+      return true;
+    }
   }
 
   bool set_frame(const Scene& scene, const Camera& camera, const FrameSettings& frame) override {

@@ -49,6 +49,10 @@ class Renderer {
   virtual std::string device_name() const = 0;
   // Uploads the octree (one copy of the node array). Resets accumulation and the light cache.
   virtual void set_octree(const Octree& tree) = 0;
+  // The same from an octree already in this backend's memory (the GPU build's result): copied
+  // within that memory, no round trip through the host. Returns false, changing nothing, when
+  // the arrays are not in this backend's kind of memory (the CPU backend takes host Octrees).
+  virtual bool set_resident_octree(const OctreeArrays& tree) = 0;
   // Applies scene, camera and frame settings. Inputs equal to the last ones change nothing (the
   // samples stay); any difference resets accumulation, and the light cache when its inputs
   // changed (same_light_cache). Returns whether it reset.

@@ -45,6 +45,7 @@ ViewerApp::ViewerApp(const RenderJob& job, const ViewFlags& flags, Window& windo
   settings_.resolution = job.build.resolution;
   settings_.fill = job.build.fill;
   settings_.screenshot_with_panel = flags.with_panel;
+  model_.set_gpu_build(render_.on_gpu());
   model_.load(job.model, settings_);
 }
 

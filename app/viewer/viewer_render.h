@@ -53,6 +53,8 @@ class ViewerRender final : public OctreeSink {
   // none. The renderer kept the octree before it, which goes on rendering.
   std::string take_octree_error() { return std::exchange(octree_error_, std::string()); }
 
+  // The renderer is the CUDA backend (the octree is then built on the GPU, app/backend_octree.h).
+  bool on_gpu() const { return renderer_->backend() == Backend::Cuda; }
   uint32_t samples_done() const { return samples_done_; }
   uint32_t shown_spp() const { return shown_spp_; }  // samples per pixel of the shown image
   double samples_per_second() const { return scheduler_.samples_per_second(); }

@@ -119,7 +119,8 @@ BuildResult OctreeBuilderThread::execute(const BuildRequest& r, uint64_t id) {
       options.budget_note = "what --max-memory-mb leaves after the mesh";
     options.cancel = &cancel_;
     options.progress = [this](float f) { progress_ = f; };
-    auto tree = std::make_shared<Octree>(build_octree(*out.mesh, options));
+    auto tree =
+        std::make_shared<Octree>(session_.build(out.mesh, options, r.gpu_build, &out.build_note));
     set_stage("building the wireframe");
     out.wire =
         std::make_shared<const WireframeBoxes>(make_wireframe_boxes(*tree, r.max_wire_boxes));

@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "app/backend_octree.h"
 #include "app/viewer_core/wireframe_boxes.h"
 #include "mesh/mesh.h"
 #include "octree/build.h"
@@ -26,6 +27,8 @@ struct BuildRequest {
   double max_octree_mb = 4096;
   double max_memory_mb = 0;          // total budget for the mesh and the octree (0: the default)
   size_t max_wire_boxes = 4u << 20;  // cap for the wireframe's boxes (16 bytes each)
+  // Build on the GPU (the CUDA renderer draws it): app/backend_octree.h, the CPU as fallback.
+  bool gpu_build = false;
 };
 
 struct BuildResult {
@@ -37,7 +40,8 @@ struct BuildResult {
   double finest_shell = 1.0, finest_solid = 1.0;  // budget limits, set when loaded_mesh
   std::shared_ptr<const Octree> tree;             // null on error
   std::shared_ptr<const WireframeBoxes> wire;
-  double seconds = 0.0;  // load + build, wall clock
+  double seconds = 0.0;    // load + build, wall clock
+  std::string build_note;  // where the octree was built ("built on the GPU", ...)
 };
 
 class OctreeBuilderThread {
@@ -69,7 +73,8 @@ class OctreeBuilderThread {
   std::string stage_;
   std::atomic<bool> cancel_{false};
   std::atomic<float> progress_{0.0f};
-  std::thread worker_;  // last member: starts after the others exist
+  OctreeBuildSession session_;  // used by the worker only
+  std::thread worker_;          // last member: starts after the others exist
 };
 
 }  // namespace oc

@@ -19,6 +19,7 @@ void ViewerModel::request_build(const std::string& model_path, const ViewSetting
   r.coverage = needs_coverage(settings.scene);
   r.max_octree_mb = max_octree_mb_;
   r.max_memory_mb = max_memory_mb_;
+  r.gpu_build = gpu_build_;
   builder_.start(std::move(r));
 }
 

@@ -39,6 +39,9 @@ class ViewerModel {
   // settings' resolution and fill become the shown octree's.
   Change poll(ViewSettings& settings, OctreeSink& sink);
 
+  // Builds that follow run on the GPU (the renderer is the CUDA backend), the CPU as fallback.
+  void set_gpu_build(bool on) { gpu_build_ = on; }
+
   bool has_octree() const { return tree_info_.present; }
   // The shown octree's boxes (null before the first octree) and its leaves' bounds (world units).
   const WireframeBoxes* wire() const { return wire_.get(); }
@@ -60,6 +63,7 @@ class ViewerModel {
   std::string start_model_;
   double max_octree_mb_;
   double max_memory_mb_;
+  bool gpu_build_ = false;
   OctreeBuilderThread builder_;
   std::shared_ptr<const Mesh> mesh_;
   std::string model_path_;

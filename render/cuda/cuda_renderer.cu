@@ -100,6 +100,15 @@ class CudaDevice {
           cudaMemcpyAsync(host, b.get(), count * sizeof(T), cudaMemcpyDeviceToHost, stream_));
     synchronize();
   }
+  // From device memory (another owner's array) into b, on the device.
+  template <class T>
+  void copy_within(Buffer<T>& b, const T* device, size_t count, const char* what) {
+    synchronize();
+    b.resize(count, what);
+    if (count)
+      CUDA_CHECK(
+          cudaMemcpyAsync(b.get(), device, count * sizeof(T), cudaMemcpyDeviceToDevice, stream_));
+  }
   template <class T>
   void fill_zero(Buffer<T>& b) {
     if (b.size()) CUDA_CHECK(cudaMemsetAsync(b.get(), 0, b.size() * sizeof(T), stream_));

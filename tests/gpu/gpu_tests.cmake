@@ -8,7 +8,7 @@ set(oc_variant_sources)
 foreach(v ${oc_variants})
   list(APPEND oc_variant_sources ${CMAKE_CURRENT_LIST_DIR}/sample_values_${v}.cu)
 endforeach()
-add_executable(oc_gpu_tests ${CMAKE_CURRENT_LIST_DIR}/test_gpu.cpp ${CMAKE_CURRENT_LIST_DIR}/sample_values_table.cpp
+add_executable(oc_gpu_tests ${CMAKE_CURRENT_LIST_DIR}/test_gpu.cpp ${CMAKE_CURRENT_LIST_DIR}/test_gpu_build.cpp ${CMAKE_CURRENT_LIST_DIR}/sample_values_table.cpp
                             ${oc_variant_sources} ${CMAKE_CURRENT_LIST_DIR}/../common/backend_image_tests.cpp)
 target_link_libraries(oc_gpu_tests PRIVATE oc_app GTest::gtest GTest::gtest_main)
 target_compile_definitions(oc_gpu_tests PRIVATE OC_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
