@@ -81,8 +81,16 @@ oc_layer(oc_render render SOURCES render/camera.cpp render/cpu_renderer.cpp rend
 
 # The CUDA backend (same kernels as the CPU, launched on the GPU).
 if(OC_HAVE_CUDA)
-  oc_layer(oc_render_cuda render/cuda SOURCES render/cuda/cuda_renderer.cu render/cuda/octree_build_cuda.cu render/cuda/trace_rays.cu
-           DEPS oc_render LINK CUDA::cudart_static)
+  # The GPU octree build (octree/build_pipeline.h): no register cap, under which its
+  # per-triangle kernels spill kilobytes; no FMA contraction, so it rounds as the CPU builder.
+  add_library(oc_octree_build_cuda STATIC render/cuda/octree_build_cuda.cu)
+  target_include_directories(oc_octree_build_cuda PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(oc_octree_build_cuda PUBLIC oc_octree CUDA::cudart_static)
+  target_compile_options(oc_octree_build_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo --fmad=false -Xptxas=-warn-spills --resource-usage>
+                                               $<$<AND:$<COMPILE_LANGUAGE:CUDA>,$<CONFIG:Debug>>:-G>)
+  target_compile_definitions(oc_octree_build_cuda PUBLIC $<$<CONFIG:Debug>:OC_CUDA_SYNC_CHECK=1>)
+  oc_layer(oc_render_cuda render/cuda SOURCES render/cuda/cuda_renderer.cu render/cuda/trace_rays.cu
+           DEPS oc_render LINK CUDA::cudart_static oc_octree_build_cuda)
   target_compile_options(oc_render_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo -Xptxas=-warn-spills --resource-usage>
                                          $<$<AND:$<COMPILE_LANGUAGE:CUDA>,$<CONFIG:Debug>>:-G>)
   target_compile_definitions(oc_render_cuda PUBLIC OC_HAVE_CUDA=1 $<$<CONFIG:Debug>:OC_CUDA_SYNC_CHECK=1>)

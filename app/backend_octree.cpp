@@ -82,7 +82,10 @@ Octree OctreeBuildSession::build(const std::shared_ptr<const Mesh>& mesh, const 
   Impl& m = *impl_;
   if (on_gpu && !m.gpu_failed) {
     validate_mesh(*mesh);
-    check_octree_budget(normalize_mesh(*mesh), opt);  // the CPU builder's refusal, unchanged
+    // No estimate first (host work over the mesh, most of a rebuild's time): the steps charge
+    // their memory before allocating; a refusal gives the CPU builder's message where its
+    // estimate refuses too.
+    bool over_budget = false;
     try {
       if (!m.gpu) m.gpu = std::make_unique<CudaOctreeBuilder>();
       if (m.mesh != mesh) {
@@ -90,13 +93,17 @@ Octree OctreeBuildSession::build(const std::shared_ptr<const Mesh>& mesh, const 
         m.gpu->set_mesh(*mesh);
         m.mesh = mesh;
       }
-      m.gpu->build(opt, false);
+      m.gpu->build(opt, false, &over_budget);
       Octree tree = m.gpu->download();  // the wireframe, stats and exports read the host copy
       tree.device = m.gpu->take_result();
       if (note) *note = "built on the GPU";
       return tree;
     } catch (const Error& e) {
       if (opt.cancel && opt.cancel->load()) throw;  // a cancel is not a failure
+      if (over_budget) {
+        check_octree_budget(normalize_mesh(*mesh), opt);  // the CPU builder's message
+        throw;
+      }
       if (!m.gpu) m.gpu_failed = true;
       if (note) *note = std::string("built on the CPU: the GPU build failed (") + e.what() + ")";
       return build_octree(*mesh, opt);

@@ -41,6 +41,12 @@
 
 namespace oc {
 
+// A step of the pipeline would go over the memory budget (nothing of it was allocated).
+class BuildBudgetError : public Error {
+ public:
+  using Error::Error;
+};
+
 // The pipeline's memory, charged before each allocation against BuildOptions::max_octree_mb.
 class BuildBudget {
  public:
@@ -54,7 +60,7 @@ class BuildBudget {
       s << std::fixed << "octree build exceeded the memory budget (" << note_ << "): " << what
         << " needs " << double(bytes) / 1048576.0 << " MiB with " << double(live_) / 1048576.0
         << " MiB in use, over " << limit_ / 1048576.0 << " MiB";
-      throw Error(s.str());
+      throw BuildBudgetError(s.str());
     }
     live_ += bytes;
     peak_ = std::max(peak_, live_);

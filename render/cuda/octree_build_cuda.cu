@@ -244,8 +244,9 @@ void CudaOctreeBuilder::set_mesh(const Mesh& mesh) {
   impl_->have_mesh = true;
 }
 
-const DeviceOctreeArrays& CudaOctreeBuilder::build(const BuildOptions& options,
-                                                   bool estimate_first) {
+const DeviceOctreeArrays& CudaOctreeBuilder::build(const BuildOptions& options, bool estimate_first,
+                                                   bool* over_budget) {
+  if (over_budget) *over_budget = false;
   if (!impl_->have_mesh) throw Error("the GPU octree build has no mesh");
   Impl& m = *impl_;
   build_stream() = m.stream;
@@ -272,6 +273,10 @@ const DeviceOctreeArrays& CudaOctreeBuilder::build(const BuildOptions& options,
   CUDA_CHECK(cudaEventRecord(m.start, m.stream));
   try {
     m.tree = build_octree_pipeline(*m.ex, m.mesh, m.host_mesh, opt, false);
+  } catch (const BuildBudgetError& e) {
+    m.ex->release_scratch();
+    if (over_budget) *over_budget = true;
+    throw Error(e.what());
   } catch (...) {
     m.ex->release_scratch();
     throw;

@@ -31,9 +31,12 @@ class CudaOctreeBuilder {
   void set_mesh(const Mesh& mesh);
   // Builds on the device with `options` (budget, fill, coverage; cancel is checked between
   // steps). estimate_first: the CPU builder's estimate and refusal first (host work over the
-  // mesh); false where the caller checked these options already. Throws oc::Error as
-  // build_octree does, or with the CUDA error; the previous result is released first.
-  const DeviceOctreeArrays& build(const BuildOptions& options, bool estimate_first = true);
+  // mesh); false where the caller checked these options already, or relies on the steps' own
+  // accounting. Throws oc::Error as build_octree does, or with the CUDA error; a step over the
+  // budget names --max-octree-mb (or the GPU's free memory) and sets `over_budget` when given.
+  // The previous result is released first.
+  const DeviceOctreeArrays& build(const BuildOptions& options, bool estimate_first = true,
+                                  bool* over_budget = nullptr);
   const DeviceOctreeArrays& result() const;
   // Seconds the last build took on the device (CUDA events around every step, estimate excluded).
   double last_build_seconds() const;

@@ -31,9 +31,18 @@ if [ -n "$san" ]; then
   step memcheck "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 64x48 --spp 4 --out "$out/sanitizer.png"
   step memcheck-cache "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --light-cache on --size 64x48 --spp 4 --out "$out/sanitizer-cache.png"
   step memcheck-physical "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --scene assets/scenes/bunny-cloud.json --res 0.04 --size 64x48 --spp 4 --out "$out/sanitizer-physical.png"
+  # The GPU octree build's kernels (shell, solid fill, coverage) under memcheck and racecheck.
+  step memcheck-build "$san" --tool memcheck --error-exitcode 3 "$bin/oc_gpu_tests" --gtest_filter='GpuBuild.RebuildsAreRepeatable:GpuBuild.RefusesOverBudget'
+  step racecheck-build "$san" --tool racecheck --error-exitcode 3 "$bin/oc_gpu_tests" --gtest_filter='GpuBuild.RebuildsAreRepeatable'
   step racecheck "$san" --tool racecheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 32x24 --spp 2 --out "$out/racecheck.png"
 else
   summary+=("SKIP  compute-sanitizer not found")
+fi
+# The GPU octree build's time on the full dragon (figures, not pass/fail; needs
+# assets/dragon_vrip.ply.gz carried).
+if [ -x "$bin/oc_gpu_build_bench" ] && [ -f assets/dragon_vrip.ply.gz ]; then
+  step gpu-build-bench "$bin/oc_gpu_build_bench" --model assets/dragon_vrip.ply.gz --res 0.005,0.002,0.001
+  step gpu-build-bench-coverage "$bin/oc_gpu_build_bench" --model assets/dragon_vrip.ply.gz --res 0.005,0.002 --coverage --repeats 10
 fi
 step no-device env CUDA_VISIBLE_DEVICES= bash -c "! '$bin/octocloud' render --backend cuda --size 8x8 --spp 1 --out '$out/none.png'"
 if [ $# -gt 0 ]; then

@@ -12,11 +12,11 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 dest=${2:-$root/.device}
 rm -rf "$dest"
 mkdir -p "$dest/lib"
-for b in octocloud tests/oc_gpu_tests bench/oc_figures bench/oc_trav_bench; do
+for b in octocloud tests/oc_gpu_tests bench/oc_figures bench/oc_trav_bench bench/oc_gpu_build_bench; do
   [ -x "$build/$b" ] && cp "$build/$b" "$dest/"
 done
 # Every shared library the binaries load except the C and C++ runtimes (newer there).
-for b in "$dest"/octocloud "$dest"/oc_gpu_tests "$dest"/oc_figures "$dest"/oc_trav_bench; do
+for b in "$dest"/octocloud "$dest"/oc_gpu_tests "$dest"/oc_figures "$dest"/oc_trav_bench "$dest"/oc_gpu_build_bench; do
   [ -x "$b" ] || continue
   ldd "$b" | awk '$3 ~ /^\// {print $3}' | while read -r path; do
     case $(basename "$path") in

@@ -107,7 +107,11 @@ inline std::vector<BuildCase> build_cases(bool large) {
   for (const auto& m : small_meshes())
     for (double r : {1.0, 0.5, 0.1, 0.03, 0.125, 0.01})
       for (Fill f : {Fill::Shell, Fill::Solid}) add(m->source, m, r, f, r >= 0.03);
-  for (const auto& m : small_meshes()) add(m->source, m, 0.0005, Fill::Shell, false);
+  // Fine: the slivers' work follows the cells near them, not their box (the degenerate mesh's
+  // one real triangle has 3.2 million leaves there: the GPU's cases only).
+  for (const auto& m : small_meshes())
+    if (m->source == "slivers" || (large && m->source == "degenerate"))
+      add(m->source, m, 0.0005, Fill::Shell, false);
   return cases;
 }
 

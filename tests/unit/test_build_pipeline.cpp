@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
 
 #include "base/check.h"
 #include "octree/build_pipeline_cpu.h"
@@ -21,6 +23,9 @@ TEST(BuildPipeline, CpuExecutorEqualsTheBuilderByteForByte) {
     const Octree ref = build_octree(*c.mesh, c.options);
     const Octree got = build_octree_pipeline_cpu(*c.mesh, c.options);
     test::expect_identical(ref, got, c.name);
+    if (std::getenv("OC_PRINT_BUILD_TIMES"))
+      std::printf("  %-42s leaves %8u  builder %8.1f ms  pipeline %8.1f ms\n", c.name.c_str(),
+                  ref.header.leaf_count, ref.build_seconds * 1e3, got.build_seconds * 1e3);
     ASSERT_GT(ref.header.leaf_count, 0u) << c.name;
     with_coverage += !ref.coverage.empty();
     solid += c.options.fill == Fill::Solid;
