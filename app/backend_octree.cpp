@@ -110,6 +110,7 @@ Octree OctreeBuildSession::build(const std::shared_ptr<const Mesh>& mesh, const 
     }
   }
 #endif
+  (void)on_gpu;  // without CUDA every build is the CPU builder's
   if (note) *note = "built on the CPU";
   return build_octree(*mesh, opt);
 }
