@@ -5,9 +5,15 @@
 // (scripts/device/gpu-check.sh).
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <memory>
 #include <string>
+#include <vector>
 
+#include "app/backend_octree.h"
+#include "app/render_job.h"
 #include "base/check.h"
+#include "render/cuda/cuda_renderer.h"
 #include "render/cuda/octree_build_cuda.h"
 #include "tests/common/octree_equality.h"
 
@@ -97,6 +103,45 @@ TEST(GpuBuild, RefusesOverBudget) {
   o.resolution = 0.01;
   gpu.build(o);
   test::expect_identical(build_octree(bunny, o), gpu.download(), "after refusal");
+}
+
+// The CUDA renderer drawing the GPU build's device arrays (copied within the device) renders the
+// same image, to the bit, as drawing the CPU builder's octree uploaded from the host: the bunny
+// scene, solid fill with coverage, the beauty and the leaf-count AOV.
+TEST(GpuBuild, RendererOnTheDeviceOctreeEqualsTheUploadedOne) {
+  REQUIRE_GPU_BUILD();
+  RenderJob job;
+  load_scene_file(test::equality_asset("scenes/bunny.json"), job);
+  job.frame.width = 96;
+  job.frame.height = 72;
+  job.build.fill = Fill::Solid;
+  job.build.coverage = true;
+  const auto mesh = std::make_shared<const Mesh>(load_mesh(job.model));
+  const Octree cpu = build_octree(*mesh, job.build);
+  OctreeBuildSession session;
+  std::string note;
+  const Octree gpu = session.build(mesh, job.build, true, &note);
+  ASSERT_EQ(note, "built on the GPU");
+  ASSERT_TRUE(gpu.device != nullptr);
+  test::expect_identical(cpu, gpu, "session build");
+  for (Aov aov : {Aov::Beauty, Aov::Count}) {
+    job.frame.aov = aov;
+    auto render = [&](const Octree& tree) {
+      auto r = make_cuda_renderer();
+      r->set_octree(tree);  // gpu: its device arrays, copied within the device
+      r->set_frame(job.scene, job.camera, job.frame);
+      r->render_pass(4);
+      std::vector<float> rgb;
+      r->film().read_mean(rgb);
+      return rgb;
+    };
+    const std::vector<float> a = render(cpu), b = render(gpu);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(float))) << "aov " << int(aov);
+    double sum = 0;
+    for (float v : a) sum += v;
+    EXPECT_GT(sum, 0.0) << "an empty image proves nothing";
+  }
 }
 
 }  // namespace
