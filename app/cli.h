@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "app/render_job.h"
 
@@ -12,6 +13,7 @@ namespace oc {
 struct RenderFlags {
   std::string scene, model, fill, eye, target, up, size, backend, light_cache, aov, out, stats;
   std::string medium, albedo, density;  // the physical medium's flags
+  std::string tile, spp_range;  // render only: one part of a split render (app/render_part.h)
   double res = 0, alpha = 0, threshold = 0, fov = 0, max_octree_mb = 0, exposure = 0;
   double sigma_t = 0, g = 0;
   long long max_volume_bounces = 0;
@@ -32,6 +34,14 @@ void add_render_flags(CLI::App& cmd, RenderFlags& f);
 RenderJob make_job(const RenderFlags& f, const std::string& default_scene = "");
 
 int run_render(const RenderFlags& f);
+
+// `octocloud merge --out X parts...`: parts of one render (app/render_part.h) into one image.
+struct MergeFlags {
+  std::string out;
+  std::vector<std::string> parts;
+  bool partial = false;  // allow a band of rows short of the whole image (one tile's ranges)
+};
+int run_merge(const MergeFlags& f);
 
 struct ExportFlags {
   std::string model, fill = "shell", out;

@@ -24,6 +24,22 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
   add_render_flags(*render, render_flags);
   render->add_option("--out", render_flags.out,
                      "output image (.png tone-mapped sRGB, .pfm linear)");
+  render->add_option("--tile", render_flags.tile,
+                     "I/N: render only tile I (0 .. N-1) of N horizontal bands of whole rows; "
+                     "writes OUT.json beside the image for `octocloud merge`");
+  render->add_option("--spp-range", render_flags.spp_range,
+                     "A:B: render only samples A .. B-1 of the progressive sequence (--spp, when "
+                     "given, is the whole render's count, B <= it); writes OUT.json for merge");
+
+  MergeFlags merge_flags;
+  CLI::App* merge = app.add_subcommand(
+      "merge", "combine the parts of a --tile / --spp-range render into the whole image");
+  merge->add_option("--out", merge_flags.out, "merged image (.pfm linear, .png tone-mapped)")
+      ->required();
+  merge->add_option("parts", merge_flags.parts, "part images (each with its IMAGE.json)")
+      ->required();
+  merge->add_flag("--partial", merge_flags.partial,
+                  "allow parts that cover a band of rows only (e.g. one tile's sample ranges)");
 
   ExportFlags export_flags;
   CLI::App* exp = app.add_subcommand("export-leaves", "write every leaf box in world coordinates");
@@ -58,13 +74,14 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
     return 0;
   }
   if (app.get_subcommands().empty()) {
-    std::cerr
-        << "octocloud: give a command: render, export-leaves or view (see octocloud --help)\n";
+    std::cerr << "octocloud: give a command: render, merge, export-leaves or view (see octocloud "
+                 "--help)\n";
     return 2;
   }
   try {
     if (render->parsed()) return run_render(render_flags);
     if (exp->parsed()) return run_export(export_flags);
+    if (merge->parsed()) return run_merge(merge_flags);
     if (view->parsed()) {
       if (!viewer) {
         std::cerr

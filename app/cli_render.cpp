@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include "app/cli.h"
 #include "app/image_io.h"
 #include "app/progress.h"
+#include "app/render_part.h"
 #include "app/renderer_factory.h"
 #include "base/check.h"
 #include "mesh/input_limits.h"
@@ -73,9 +75,9 @@ struct InterruptHandlers {
 };
 
 // Image buffers of a render: the accumulation (float4 a pixel) and the read-back and PNG copies,
-// on the host and for CUDA on the device.
+// on the host and for CUDA on the device; of the film's band of rows (all rows but for --tile).
 uint64_t frame_bytes(const RenderJob& job) {
-  return uint64_t(job.frame.width) * uint64_t(job.frame.height) * 64u;
+  return uint64_t(job.frame.width) * uint64_t(job.frame.band_rows()) * 64u;
 }
 
 }  // namespace
@@ -84,21 +86,70 @@ int run_render(const RenderFlags& f) {
   InterruptHandlers interrupts;
   RenderJob job = make_job(f);
   if (job.out.empty()) throw Error("render needs --out FILE (.png or .pfm)");
+  // A part of a split render (app/render_part.h): a band of rows and/or a range of samples. The
+  // whole render's figures (size, --spp) stay in the job: they choose the light estimator and the
+  // CPU's samples per pass, so that every part renders its pixels as the whole render would.
+  const bool part = !f.tile.empty() || !f.spp_range.empty();
+  TileSpec tile;
+  if (!f.tile.empty()) {
+    tile = parse_tile(f.tile);
+    tile_rows(tile, job.frame.height, job.frame.row_begin, job.frame.rows);
+  }
+  SampleRange range{0, job.spp};
+  if (!f.spp_range.empty()) {
+    range = parse_spp_range(f.spp_range);
+    if (f.o_spp && f.o_spp->count()) {
+      if (range.end > job.spp)
+        throw Error("--spp-range " + f.spp_range + " goes past --spp " + std::to_string(job.spp) +
+                    " (the whole render's samples)");
+    } else {
+      job.spp = range.end;  // the whole render: at least the samples up to B
+    }
+    job.frame.first_sample = range.begin;
+  }
+  const uint32_t spp_todo = range.end - range.begin;
   {  // fail on an unwritable or unsupported output before the work; nothing is created yet
     if (image_format_of(job.out) == ImageFormat::Unknown)
       throw Error(printable_path(job.out) + ": unsupported image format (use .png or .pfm)");
+    if (part && !is_linear_image(image_format_of(job.out)))
+      throw Error(printable_path(job.out) +
+                  ": --tile and --spp-range write parts for `octocloud merge`, which adds linear "
+                  "images: use a .pfm output");
     check_writable(job.out);
+    if (part) check_writable(part_info_path(job.out));
     if (!job.stats.empty()) check_writable(job.stats);
   }
   // The backend first, so that --backend cuda without a device fails before any work.
   std::string note;
   auto renderer = make_renderer(job.backend, &note);
+  const auto t_load = std::chrono::steady_clock::now();
   const Mesh mesh = load_mesh(job.model, read_limits_for_budget(job.max_memory_mb));
+  const double load_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
+  uint64_t file_bytes = 0;
+  {
+    std::error_code ec;
+    file_bytes = uint64_t(std::filesystem::file_size(job.model, ec));
+    if (ec) file_bytes = 0;
+  }
+
   // The build holds the mesh and its normalised copy (double precision) while it runs.
   fit_octree_budget(job.build, job.max_memory_mb, mesh_bytes(mesh) + mesh.positions.size() * 24u,
                     frame_bytes(job));
   ProgressBar build_bar("octree");
   job.build.progress = [&](float x) { build_bar.update(x * 100.0, 100.0); };
+  // Reported once the octree's estimate is known to fit (an error before stays one line), before
+  // the build allocates.
+  job.build.on_estimate = [&](const OctreeEstimate& e) {
+    std::cerr << (build_bar.enabled() ? "\n" : "") << "mesh: " << mesh.positions.size()
+              << " vertices, " << mesh.triangles.size() << " triangles, "
+              << mib_text(double(file_bytes)) << " read in " << load_seconds << " s ("
+              << (load_seconds > 0 ? double(file_bytes) / 1e6 / load_seconds : 0.0)
+              << " MB/s of file)\n";
+    std::cerr << "octree: estimated ~" << e.leaves << " leaves, depth " << e.depth << ", at most "
+              << mib_text(double(e.bytes)) << " while building (budget "
+              << mib_text(job.build.max_octree_mb * 1048576.0) << ")\n";
+  };
   const Octree tree = build_octree(mesh, job.build);
   build_bar.finish();
   std::cerr << "octree: depth " << tree.header.depth << ", " << tree.header.node_count << " nodes, "
@@ -143,29 +194,69 @@ int run_render(const RenderFlags& f) {
       throw Error(m.str());
     }
   }
+  {  // the backend's buffers, before they are allocated; a GPU's against its free memory
+    const BackendMemory need = backend_memory(tree, job.scene, job.frame);
+    uint64_t free_bytes = 0, total_bytes = 0;
+    const bool device = renderer->device_memory(free_bytes, total_bytes);
+    std::cerr << (device ? "GPU memory: " : "renderer memory: ") << mib_text(double(need.total()))
+              << " (octree " << mib_text(double(need.octree)) << ", image "
+              << mib_text(double(need.film)) << ", light cache "
+              << mib_text(double(need.light_cache)) << ")";
+    if (device) std::cerr << " of " << mib_text(double(free_bytes)) << " free";
+    std::cerr << "\n";
+    if (device && double(need.octree) > job.build.max_octree_mb * 1048576.0)
+      throw Error("the octree's GPU copy needs " + mib_text(double(need.octree)) +
+                  ", over the octree memory budget of " +
+                  mib_text(job.build.max_octree_mb * 1048576.0) +
+                  " (raise --max-octree-mb or coarsen --res)");
+    if (device && need.total() > free_bytes)
+      throw Error("the render needs " + mib_text(double(need.total())) + " of GPU memory (octree " +
+                  mib_text(double(need.octree)) + ", image " + mib_text(double(need.film)) +
+                  ", light cache " + mib_text(double(need.light_cache)) + "), more than the " +
+                  mib_text(double(free_bytes)) + " free on " + renderer->device_name() +
+                  " (coarsen --res, use --tile, or --backend cpu)");
+  }
   renderer->set_octree(tree);
   renderer->set_frame(job.scene, job.camera, job.frame);
 
+  // What a part's pixels depend on, recorded beside it (after the estimator is chosen).
+  const nlohmann::json identity = part ? render_identity(job, tree) : nlohmann::json();
+
   // Passes of a few samples each: a progress bar, bounded work per call, and the points where
-  // an interrupt or a checkpoint takes the accumulation.
-  const double pixels = double(job.frame.width) * job.frame.height;
-  const uint32_t per_pass = renderer->backend() == Backend::Cuda
-                                ? std::max<uint32_t>(1, uint32_t(std::min(64.0, 4e7 / pixels)))
-                                : std::max<uint32_t>(1, uint32_t(std::min(16.0, 2e5 / pixels)));
+  // an interrupt or a checkpoint takes the accumulation. The count per pass follows the whole
+  // image's size, not a tile's: the CPU sums a pass's samples before adding them to the film, so
+  // the same passes give a tile the very bits of the whole render.
+  const double image_pixels = double(job.frame.width) * job.frame.height;
+  const double pixels = double(job.frame.width) * job.frame.band_rows();  // the film's
+  const uint32_t per_pass =
+      renderer->backend() == Backend::Cuda
+          ? std::max<uint32_t>(1, uint32_t(std::min(64.0, 4e7 / image_pixels)))
+          : std::max<uint32_t>(1, uint32_t(std::min(16.0, 2e5 / image_pixels)));
   std::vector<float> rgb;
   double seconds = 0;
   auto write_outputs = [&](bool interrupted, bool checkpoint) {
     const uint32_t spp = renderer->samples_done();
     renderer->film().read_mean(rgb);
-    float png_scale = job.exposure;
-    if (job.frame.aov == Aov::Count || job.frame.aov == Aov::OpticalDepth) {
-      // counts and optical depths to grey: the image's largest value is white
-      const float m = *std::max_element(rgb.begin(), rgb.end());
-      png_scale = m > 0.0f ? 1.0f / m : 1.0f;
-    } else if (job.frame.aov == Aov::Transmittance) {
-      png_scale = 1.0f;
+    const float png_scale = png_scale_for(job.frame.aov, job.exposure, rgb);
+    write_image(job.out, rgb, job.frame.width, job.frame.band_rows(), png_scale);
+    if (part) {
+      PartInfo info;
+      info.width = job.frame.width;
+      info.height = job.frame.height;
+      info.row_begin = job.frame.row_begin;
+      info.rows = job.frame.band_rows();
+      info.tile_index = tile.index;
+      info.tile_count = tile.count;
+      info.spp_begin = range.begin;
+      info.spp_end = range.begin + spp;
+      info.spp_asked_end = range.end;
+      info.dropped_samples = renderer->film().dropped_samples();
+      info.exposure = job.exposure;
+      info.backend = backend_name(renderer->backend());
+      info.device = renderer->device_name();
+      info.render = identity;
+      write_part_info(part_info_path(job.out), info);
     }
-    write_image(job.out, rgb, job.frame.width, job.frame.height, png_scale);
     const double sps = seconds > 0 ? pixels * spp / seconds : 0.0;
     if (!job.stats.empty()) {
       nlohmann::json s;
@@ -174,7 +265,10 @@ int run_render(const RenderFlags& f) {
       s["width"] = job.frame.width;
       s["height"] = job.frame.height;
       s["spp"] = spp;
-      s["spp_requested"] = job.spp;
+      s["spp_requested"] = spp_todo;
+      s["spp_range"] = {range.begin, range.begin + spp};
+      s["tile"] = {tile.index, tile.count};
+      s["rows"] = {job.frame.row_begin, job.frame.row_begin + job.frame.band_rows()};
       s["interrupted"] = interrupted;
       s["checkpoint"] = checkpoint;
       s["aov"] = enum_name(kAovNames, job.frame.aov);
@@ -196,6 +290,10 @@ int run_render(const RenderFlags& f) {
                      {"density", enum_name(kDensityNames, job.scene.density)},
                      {"max_volume_bounces", job.scene.max_volume_bounces}};
       s["model"] = job.model;
+      s["mesh"] = {{"vertices", mesh.positions.size()},
+                   {"triangles", mesh.triangles.size()},
+                   {"file_bytes", file_bytes},
+                   {"load_seconds", load_seconds}};
       s["camera"] = {{"eye", vec_json(job.camera.eye)},
                      {"target", vec_json(job.camera.target)},
                      {"up", vec_json(job.camera.up)},
@@ -222,11 +320,12 @@ int run_render(const RenderFlags& f) {
   const auto t0 = std::chrono::steady_clock::now();
   auto last_checkpoint = t0;
   g_phase = 1;  // from here an interrupt keeps the samples
-  while (renderer->samples_done() < job.spp && g_signals.load() == 0) {
-    renderer->render_pass(std::min(per_pass, job.spp - renderer->samples_done()));
-    bar.update(renderer->samples_done(), job.spp);
+  while (renderer->samples_done() < spp_todo && g_signals.load() == 0) {
+    renderer->render_pass(std::min(per_pass, spp_todo - renderer->samples_done()));
+    bar.update(renderer->samples_done(), spp_todo);
     const auto now = std::chrono::steady_clock::now();
-    if (job.checkpoint_seconds > 0 && renderer->samples_done() < job.spp && g_signals.load() == 0 &&
+    if (job.checkpoint_seconds > 0 && renderer->samples_done() < spp_todo &&
+        g_signals.load() == 0 &&
         std::chrono::duration<double>(now - last_checkpoint).count() >= job.checkpoint_seconds) {
       seconds = std::chrono::duration<double>(now - t0).count();
       write_outputs(false, true);
@@ -239,14 +338,21 @@ int run_render(const RenderFlags& f) {
   bar.finish();
   const bool interrupted = g_signals.load() > 0;
   const double sps = write_outputs(interrupted, false);
-  std::cerr << "rendered " << job.frame.width << "x" << job.frame.height << " at "
-            << renderer->samples_done() << " spp"
-            << (interrupted ? " (interrupted; " + std::to_string(job.spp) + " asked)"
+  std::cerr << "rendered " << job.frame.width << "x" << job.frame.band_rows();
+  if (job.frame.band_rows() != job.frame.height)
+    std::cerr << " (rows " << job.frame.row_begin << " to "
+              << job.frame.row_begin + job.frame.band_rows() - 1 << " of " << job.frame.height
+              << ")";
+  std::cerr << " at " << renderer->samples_done() << " spp";
+  if (!f.spp_range.empty())
+    std::cerr << " (samples " << range.begin << ".." << range.begin + renderer->samples_done() - 1
+              << ")";
+  std::cerr << (interrupted ? " (interrupted; " + std::to_string(spp_todo) + " asked)"
                             : std::string())
             << " in " << seconds << " s (" << sps / 1e6 << " M samples/s)\n";
   std::cout << job.out << "\n";
   if (interrupted) {
-    std::cerr << "octocloud: interrupted at " << renderer->samples_done() << " of " << job.spp
+    std::cerr << "octocloud: interrupted at " << renderer->samples_done() << " of " << spp_todo
               << " spp; wrote " << printable_path(job.out)
               << (job.stats.empty() ? "" : " and " + printable_path(job.stats)) << "\n";
     return 130;

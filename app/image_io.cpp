@@ -3,6 +3,7 @@
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb/stb_image_write.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -50,6 +51,15 @@ std::vector<float> read_pfm(const std::string& path, int& width, int& height) {
       std::strcmp(magic, "PF") != 0 || width < 1 || height < 1 || width > 65536 || height > 65536)
     throw Error(path + ": not a colour PFM");
   std::fgetc(f.get());  // the single whitespace after the scale
+  {                     // the pixels must be there before they are allocated
+    const long data = std::ftell(f.get());
+    if (data < 0 || std::fseek(f.get(), 0, SEEK_END) != 0) throw Error(path + ": cannot seek");
+    const long size = std::ftell(f.get());
+    if (size < data ||
+        uint64_t(size - data) < uint64_t(width) * uint64_t(height) * 3u * sizeof(float))
+      throw Error(path + ": truncated PFM");
+    std::fseek(f.get(), data, SEEK_SET);
+  }
   std::vector<float> rgb(size_t(width) * size_t(height) * 3);
   for (int j = height - 1; j >= 0; --j)
     if (std::fread(rgb.data() + size_t(j) * size_t(width) * 3, sizeof(float), size_t(width) * 3,
@@ -93,6 +103,10 @@ ImageFormat image_format_of(const std::string& path) {
   return ImageFormat::Unknown;
 }
 
+bool is_linear_image(ImageFormat f) {
+  return f == ImageFormat::Pfm;
+}
+
 void write_image(const std::string& path, const std::vector<float>& rgb, int width, int height,
                  float png_scale) {
   switch (image_format_of(path)) {
@@ -107,6 +121,28 @@ void write_image(const std::string& path, const std::vector<float>& rgb, int wid
     default:
       throw Error(printable_path(path) + ": unsupported image format (use .png or .pfm)");
   }
+}
+
+std::vector<float> read_image(const std::string& path, int& width, int& height) {
+  switch (image_format_of(path)) {
+    case ImageFormat::Pfm:
+      return read_pfm(path, width, height);
+    case ImageFormat::Png:
+      throw Error(printable_path(path) +
+                  ": a PNG is tone-mapped 8-bit and cannot be read back as linear values (use "
+                  ".pfm)");
+    default:
+      throw Error(printable_path(path) + ": unsupported image format (use .pfm)");
+  }
+}
+
+float png_scale_for(Aov aov, float exposure, const std::vector<float>& rgb) {
+  if (aov == Aov::Count || aov == Aov::OpticalDepth) {
+    const float m = rgb.empty() ? 0.0f : *std::max_element(rgb.begin(), rgb.end());
+    return m > 0.0f ? 1.0f / m : 1.0f;
+  }
+  if (aov == Aov::Transmittance) return 1.0f;
+  return exposure;
 }
 
 }  // namespace oc

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "render/scene.h"
+
 namespace oc {
 
 // 8-bit PNG from RGBA8 (alpha written as is).
@@ -22,9 +24,19 @@ double relative_mse(const std::vector<float>& x, const std::vector<float>& ref);
 enum class ImageFormat { Png, Pfm, Unknown };
 ImageFormat image_format_of(const std::string& path);
 
+// Whether a format holds linear floats as rendered (what `octocloud merge` can add up).
+bool is_linear_image(ImageFormat f);
+
 // Writes by extension: .png (tone-mapped sRGB 8-bit) or .pfm (linear). Throws oc::Error for
 // other extensions or unwritable paths.
 void write_image(const std::string& path, const std::vector<float>& rgb, int width, int height,
                  float png_scale);
+// Reads a linear image back by extension (.pfm), RGB floats, rows top to bottom. Throws
+// oc::Error for formats that cannot be read back and for bad files.
+std::vector<float> read_image(const std::string& path, int& width, int& height);
+
+// The scale a PNG of an image gets: the exposure for the beauty, 1 for transmittance, and for
+// counts and optical depths 1 / the image's largest value (grey, the largest white).
+float png_scale_for(Aov aov, float exposure, const std::vector<float>& rgb);
 
 }  // namespace oc

@@ -538,8 +538,11 @@ class BodyReader {
       const Element& e = h_.elements[i];
       if (e.props.empty()) continue;  // takes no space in any format
       const int role = i == l_.vertex ? kVertex : (i == l_.face ? kFace : kOther);
-      if (role == kVertex) mesh_.positions.reserve(std::min<uint64_t>(e.count, kReserveCap));
-      if (role == kFace) mesh_.triangles.reserve(std::min<uint64_t>(e.count, kReserveCap));
+      // An uncompressed file was checked to hold its counts (check_counts) and the mesh they
+      // imply to fit the budget: reserved whole. Compressed, the counts are not known good.
+      const uint64_t cap = in_.compressed() ? kReserveCap : e.count;
+      if (role == kVertex) mesh_.positions.reserve(std::min<uint64_t>(e.count, cap));
+      if (role == kFace) mesh_.triangles.reserve(std::min<uint64_t>(e.count, cap));
       if (h_.format == Format::kAscii)
         read_ascii(e, role);
       else
@@ -623,7 +626,12 @@ class BodyReader {
       const size_t got = in_.ensure(size_t(want * record)) / record;
       if (got == 0) truncated(e, i);
       const uint64_t n = std::min<uint64_t>(want, got);
-      if (role == kVertex) {
+      if (role == kVertex && float_xyz_only(e, record)) {
+        // Little-endian float x, y, z records on a little-endian host: the bytes are the Vec3s.
+        const size_t old = mesh_.positions.size();
+        mesh_.positions.resize(old + n);
+        std::memcpy(&mesh_.positions[old], in_.data(), size_t(n) * 12);
+      } else if (role == kVertex) {
         const unsigned char* p = in_.data();
         for (uint64_t k = 0; k < n; ++k, p += record) {
           mesh_.positions.emplace_back(float(load_real(p + ox, tx, swap_)),
@@ -636,54 +644,113 @@ class BodyReader {
     }
   }
 
+  bool float_xyz_only(const Element& e, size_t record) const {
+    static_assert(sizeof(Vec3) == 12, "Vec3 is three packed floats");
+    return !swap_ && record == 12 && e.props.size() == 3 && l_.x == 0 && l_.y == 1 && l_.z == 2 &&
+           e.props[0].type == Type::kFloat32 && e.props[1].type == Type::kFloat32 &&
+           e.props[2].type == Type::kFloat32;
+  }
+
+  // The common face layout (one list of 32-bit indices, a 1-byte count), triangles read straight
+  // from the buffer: the same checks and the same triangles as the general path below, which
+  // takes every other record (other counts, a record split by the buffer's end, truncation).
+  void read_binary_triangles(const Element& e) {
+    const Property& prop = e.props[0];
+    const bool is_signed = prop.type == Type::kInt32;
+    constexpr size_t kRecord = 13;  // count byte, three 4-byte indices
+    for (uint64_t i = 0; i < e.count;) {
+      const size_t avail = in_.ensure(kBufferSize);
+      const unsigned char* p = in_.data();
+      size_t used = 0;
+      while (i < e.count && used + kRecord <= avail && p[used] == 3) {
+        uint32_t v[3];
+        std::memcpy(v, p + used + 1, 12);
+        if (swap_)
+          for (uint32_t& x : v) x = __builtin_bswap32(x);
+        for (uint32_t x : v) {
+          const int64_t idx = is_signed ? int64_t(int32_t(x)) : int64_t(x);
+          if (idx < 0 || uint64_t(idx) >= num_vertices_)
+            add_index(idx, i);  // fails with the message
+        }
+        fan_.begin();
+        fan_.add(v[0]);
+        fan_.add(v[1]);
+        fan_.add(v[2]);
+        used += kRecord;
+        ++i;
+      }
+      in_.advance(used);
+      if (i < e.count && used == 0) {  // this record takes the general path
+        read_list_record(e, kFace, i, nullptr);
+        ++i;
+      }
+    }
+  }
+
+  bool triangle_fast_path(const Element& e, int role) const {
+    if (role != kFace || e.props.size() != 1 || l_.indices != 0) return false;
+    const Property& p = e.props[0];
+    return p.is_list && type_size(p.count_type) == 1 &&
+           (p.type == Type::kInt32 || p.type == Type::kUInt32);
+  }
+
   // Elements with list properties: property by property.
   void read_binary_lists(const Element& e, int role) {
+    if (triangle_fast_path(e, role)) {
+      read_binary_triangles(e);
+      return;
+    }
     float xyz[3] = {0, 0, 0};
     for (uint64_t i = 0; i < e.count; ++i) {
-      for (size_t p = 0; p < e.props.size(); ++p) {
-        const Property& prop = e.props[p];
-        if (!prop.is_list) {
-          const size_t sz = type_size(prop.type);
-          const unsigned char* d = need(sz, e, i);
-          if (role == kVertex) {
-            if (p == l_.x) xyz[0] = float(load_real(d, prop.type, swap_));
-            if (p == l_.y) xyz[1] = float(load_real(d, prop.type, swap_));
-            if (p == l_.z) xyz[2] = float(load_real(d, prop.type, swap_));
-          }
-          in_.advance(sz);
-          continue;
-        }
-        const size_t csz = type_size(prop.count_type);
-        const int64_t count = load_int(need(csz, e, i), prop.count_type, swap_);
-        in_.advance(csz);
-        if (count < 0) {
-          in_.fail(excerpt(e.name, 60) + " " + std::to_string(i) + ": negative list count " +
-                   std::to_string(count) + " for '" + excerpt(prop.name, 60) + "'");
-        }
-        const size_t isz = type_size(prop.type);
-        const bool indices = role == kFace && p == l_.indices;
-        if (indices) fan_.begin();
-        // A count the rest of the input cannot hold is truncation, known before reading on.
-        const uint64_t left = in_.max_body() > in_.offset() ? in_.max_body() - in_.offset() : 0;
-        if (uint64_t(count) > left / isz) {
-          std::ostringstream s;
-          s << "truncated binary data: " << excerpt(e.name, 60) << " " << i << " of " << e.count
-            << " (its list declares " << count << " '" << excerpt(prop.name, 60)
-            << "' items, more than the " << left << " bytes the input can still hold)";
-          in_.fail(s.str());
-        }
-        // Items in chunks that fit the buffer; a huge count just runs into truncation.
-        for (uint64_t done = 0; done < uint64_t(count);) {
-          const uint64_t n = std::min<uint64_t>(uint64_t(count) - done, kBufferSize / isz);
-          const unsigned char* d = need(size_t(n * isz), e, i);
-          if (indices) {
-            for (uint64_t k = 0; k < n; ++k) add_index(load_int(d + k * isz, prop.type, swap_), i);
-          }
-          in_.advance(size_t(n * isz));
-          done += n;
-        }
-      }
+      read_list_record(e, role, i, xyz);
       if (role == kVertex) mesh_.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+    }
+  }
+
+  // Record i of an element with lists; xyz gets a vertex's coordinates (role kVertex).
+  void read_list_record(const Element& e, int role, uint64_t i, float* xyz) {
+    for (size_t p = 0; p < e.props.size(); ++p) {
+      const Property& prop = e.props[p];
+      if (!prop.is_list) {
+        const size_t sz = type_size(prop.type);
+        const unsigned char* d = need(sz, e, i);
+        if (role == kVertex) {
+          if (p == l_.x) xyz[0] = float(load_real(d, prop.type, swap_));
+          if (p == l_.y) xyz[1] = float(load_real(d, prop.type, swap_));
+          if (p == l_.z) xyz[2] = float(load_real(d, prop.type, swap_));
+        }
+        in_.advance(sz);
+        continue;
+      }
+      const size_t csz = type_size(prop.count_type);
+      const int64_t count = load_int(need(csz, e, i), prop.count_type, swap_);
+      in_.advance(csz);
+      if (count < 0) {
+        in_.fail(excerpt(e.name, 60) + " " + std::to_string(i) + ": negative list count " +
+                 std::to_string(count) + " for '" + excerpt(prop.name, 60) + "'");
+      }
+      const size_t isz = type_size(prop.type);
+      const bool indices = role == kFace && p == l_.indices;
+      if (indices) fan_.begin();
+      // A count the rest of the input cannot hold is truncation, known before reading on.
+      const uint64_t left = in_.max_body() > in_.offset() ? in_.max_body() - in_.offset() : 0;
+      if (uint64_t(count) > left / isz) {
+        std::ostringstream s;
+        s << "truncated binary data: " << excerpt(e.name, 60) << " " << i << " of " << e.count
+          << " (its list declares " << count << " '" << excerpt(prop.name, 60)
+          << "' items, more than the " << left << " bytes the input can still hold)";
+        in_.fail(s.str());
+      }
+      // Items in chunks that fit the buffer; a huge count just runs into truncation.
+      for (uint64_t done = 0; done < uint64_t(count);) {
+        const uint64_t n = std::min<uint64_t>(uint64_t(count) - done, kBufferSize / isz);
+        const unsigned char* d = need(size_t(n * isz), e, i);
+        if (indices) {
+          for (uint64_t k = 0; k < n; ++k) add_index(load_int(d + k * isz, prop.type, swap_), i);
+        }
+        in_.advance(size_t(n * isz));
+        done += n;
+      }
     }
   }
 

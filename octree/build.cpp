@@ -327,6 +327,7 @@ Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
     if (opt.budget_note.empty()) s << " (or raise --max-octree-mb)";
     throw Error(s.str());
   }
+  if (opt.on_estimate) opt.on_estimate(est);
   const uint64_t max_codes = budget / 8.0 >= 1.8e19 ? UINT64_MAX : uint64_t(budget / 8.0);
 
   Octree tree;

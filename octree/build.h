@@ -11,6 +11,8 @@
 
 namespace oc {
 
+struct OctreeEstimate;
+
 struct BuildOptions {
   double resolution = 0.02;  // leaf edge in normalised model units (largest side = 1)
   Fill fill = Fill::Shell;
@@ -24,6 +26,9 @@ struct BuildOptions {
   const std::atomic<bool>* cancel = nullptr;
   // Optional: called with the fraction done, 0..1, from the building thread.
   std::function<void(float)> progress;
+  // Optional: called with the estimate (struct OctreeEstimate below) once it is within the
+  // budget, before the build allocates anything (what `render` reports).
+  std::function<void(const OctreeEstimate&)> on_estimate;
 };
 
 // The mesh in the normalised world frame (double precision, host memory).

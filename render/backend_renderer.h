@@ -12,6 +12,8 @@
 //   far void upload(Buffer<T>&, const std::vector<T>&, what), download(const Buffer<T>&,
 //   std::vector<T>&), copy_to_host(const Buffer<T>&, T* host, count), fill_zero(Buffer<T>&) bool
 //   custom_pass(params, film, first, spp);  true when it rendered the pass its own way
+//   bool memory(free, total) const;          a device's own memory now (false: host memory)
+//   void check_room(bytes, what) const;      throws before allocating what the device cannot hold
 #pragma once
 
 #include <algorithm>
@@ -93,6 +95,9 @@ class BackendRenderer final : public Renderer {
   // every upload succeeded, so a tree that does not fit (out of GPU memory) leaves the old
   // octree rendering.
   void set_octree(const Octree& tree) override {
+    // Refused before anything is allocated when the device has not the room (beside the old
+    // octree, which stays until the swap).
+    dev_.check_room(backend_memory(tree, scene_, frame_).octree, "the octree's upload");
     typename Device::template Buffer<OctreeNode> nodes;
     typename Device::template Buffer<OctreeBrick> bricks;
     typename Device::template Buffer<uint64_t> leaf_codes;
@@ -121,13 +126,16 @@ class BackendRenderer final : public Renderer {
   bool set_frame(const Scene& scene, const Camera& camera, const FrameSettings& frame) override {
     OC_CHECK_GT(frame.width, 0);
     OC_CHECK_GT(frame.height, 0);
+    OC_CHECK(frame.row_begin >= 0 && frame.rows >= 0);
+    OC_CHECK_GT(frame.band_rows(), 0);
+    OC_CHECK_LE(frame.row_begin + frame.band_rows(), frame.height);
     if (have_frame_ && scene == scene_ && camera == camera_ && frame == frame_) return false;
     if (!have_frame_ || !same_light_cache(scene_, scene)) cache_valid_ = false;
     scene_ = scene;
     camera_ = camera;
     frame_ = frame;
     have_frame_ = true;
-    film_.resize(uint32_t(frame.width), uint32_t(frame.height));
+    film_.resize(uint32_t(frame.width), uint32_t(frame.band_rows()));  // the band only
     return true;
   }
 
@@ -155,6 +163,9 @@ class BackendRenderer final : public Renderer {
     } else {
       return nullptr;
     }
+  }
+  bool device_memory(uint64_t& free_bytes, uint64_t& total_bytes) const override {
+    return dev_.memory(free_bytes, total_bytes);
   }
   RenderStats stats() const override {
     RenderStats s = stats_;

@@ -71,6 +71,9 @@ class CpuDevice {
   void fill_zero(Buffer<T>& b) {
     std::fill(b.vector().begin(), b.vector().end(), T{});
   }
+  // Host memory: within --max-memory-mb, checked by the caller.
+  bool memory(uint64_t&, uint64_t&) const { return false; }
+  void check_room(uint64_t, const char*) const {}
   // The CPU renders every pass with RenderPassKernel.
   bool custom_pass(const RenderParams&, const FilmView&, uint32_t, uint32_t) { return false; }
 };

@@ -28,6 +28,11 @@ struct RenderParams {
   uint32_t seed = 1;
   bool jitter = true;
   Aov aov = Aov::Beauty;
+  // The film's first pixel in the whole image (row_begin * width: a band of rows, `--tile`) and
+  // the sequence index of its first sample (`--spp-range`): film pixel p is image pixel
+  // p + pixel_offset, a pass's sample n is sample sample_offset + n of the sequence.
+  uint32_t pixel_offset = 0;
+  uint32_t sample_offset = 0;
 };
 
 constexpr float kPi = 3.14159265358979323846f;

@@ -23,10 +23,11 @@ struct RenderPassKernel {
   uint32_t samples;       // samples to add this pass
   OC_HD void operator()(uint32_t pixel) const {
     const int w = params.camera.width;
-    const int i = int(pixel % uint32_t(w)), j = int(pixel / uint32_t(w));
+    const uint32_t image_pixel = pixel + params.pixel_offset;  // film pixel -> image pixel
+    const int i = int(image_pixel % uint32_t(w)), j = int(image_pixel / uint32_t(w));
     double pass[kFilmSlots] = {0.0, 0.0, 0.0, 0.0};
     for (uint32_t s = 0; s < samples; ++s) {
-      const uint32_t n = first_sample + s;
+      const uint32_t n = params.sample_offset + first_sample + s;
       if constexpr (K == PassKind::ReportBeauty)
         accumulate_sample(pass, beauty_sample_for<CloudModel::Report>(params, i, j, n));
       else if constexpr (K == PassKind::PhysicalBeauty)
@@ -105,14 +106,15 @@ struct LightCacheReduceKernel {
 };
 
 // Primary-ray traversal only, for throughput figures: steps[pixel] = loop steps of the
-// traversal of the pixel-centre ray through the whole octree.
+// traversal of the pixel-centre ray through the whole octree (pixel: of the film).
 struct PrimaryStepsKernel {
   RenderParams params;
   uint32_t* steps;
   OC_HD void operator()(uint32_t pixel) const {
     const int w = params.camera.width;
+    const uint32_t q = pixel + params.pixel_offset;
     const Ray ray =
-        camera_ray(params.camera, int(pixel % uint32_t(w)), int(pixel / uint32_t(w)), 0.5f, 0.5f);
+        camera_ray(params.camera, int(q % uint32_t(w)), int(q / uint32_t(w)), 0.5f, 0.5f);
     CountVisitor v;
     const TraversalResult r = traverse(params.tree, ray, 0.0f, oc_inf(), v);
     steps[pixel] = r.steps + (v.count > 1e30f ? 1u : 0u);  // keep the visitor's work alive

@@ -4,6 +4,7 @@
 
 #include "base/check.h"
 #include "base/field_count.h"
+#include "render/kernels.h"
 
 namespace oc {
 
@@ -14,11 +15,27 @@ const char* backend_name(Backend b) {
   return enum_name(kBackendNames, b);
 }
 
-static_assert(field_count<FrameSettings>() == 5, "FrameSettings changed: update operator==");
+static_assert(field_count<FrameSettings>() == 8, "FrameSettings changed: update operator==");
 
 bool operator==(const FrameSettings& a, const FrameSettings& b) {
   return a.width == b.width && a.height == b.height && a.seed == b.seed && a.jitter == b.jitter &&
-         a.aov == b.aov;
+         a.aov == b.aov && a.row_begin == b.row_begin && a.rows == b.rows &&
+         a.first_sample == b.first_sample;
+}
+
+BackendMemory backend_memory(const Octree& tree, const Scene& scene, const FrameSettings& frame) {
+  BackendMemory m;
+  m.octree = uint64_t(tree.brick_base) * sizeof(OctreeNode) +
+             uint64_t(tree.bricks.size()) * sizeof(OctreeBrick) +
+             uint64_t(tree.leaf_codes.size()) * sizeof(uint64_t) + uint64_t(tree.coverage.size());
+  const uint64_t pixels = uint64_t(frame.width) * uint64_t(frame.band_rows());
+  m.film = pixels * (kFilmSlots * sizeof(double) + 4u);
+  if (frame.aov == Aov::Beauty && reads_light_cache(scene)) {
+    const uint32_t samples = scene.light_cache_samples > 0 ? scene.light_cache_samples : 1;
+    m.light_cache =
+        uint64_t(tree.header.leaf_count) * sizeof(float) * (1u + light_cache_chunks(samples));
+  }
+  return m;
 }
 
 RenderParams make_render_params(const OctreeView& tree, const float* light_cache,
@@ -33,6 +50,8 @@ RenderParams make_render_params(const OctreeView& tree, const float* light_cache
   p.seed = frame.seed;
   p.jitter = frame.jitter;
   p.aov = frame.aov;
+  p.pixel_offset = uint32_t(frame.row_begin) * uint32_t(frame.width);
+  p.sample_offset = frame.first_sample;
   return p;
 }
 

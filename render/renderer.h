@@ -23,10 +23,17 @@ Backend parse_backend(const std::string& s);  // cpu | cuda | auto
 const char* backend_name(Backend b);
 
 struct FrameSettings {
-  int width = 640, height = 480;
+  int width = 640, height = 480;  // the whole image, pixels
   uint32_t seed = 1;
   bool jitter = true;
   Aov aov = Aov::Beauty;
+  // A band of whole rows of the image (`render --tile`): rows [row_begin, row_begin + rows), rows
+  // 0 meaning through the last row. The film holds only the band; every pixel keeps its index in
+  // the whole image (camera ray, random numbers), so its value does not depend on the band.
+  int row_begin = 0, rows = 0;
+  // The progressive sequence's index of the film's first sample (`render --spp-range A:B`: A).
+  uint32_t first_sample = 0;
+  int band_rows() const { return rows > 0 ? rows : height - row_begin; }
 };
 // Exact equality of every field (render/renderer.cpp, guarded against a field added unseen).
 bool operator==(const FrameSettings& a, const FrameSettings& b);
@@ -41,6 +48,17 @@ struct RenderStats {
       0.0;  // the last render_pass (CUDA events on the GPU, steady clock on the CPU)
   uint32_t light_cache_builds = 0;  // light caches built since the renderer was made
 };
+
+// What a render of `tree` at `frame` keeps in the backend's own buffers (device memory on CUDA,
+// host memory on the CPU), bytes, before it is allocated: the octree's upload (the nodes above
+// the bricks, the bricks, the leaf codes, the coverage), the film (4 doubles a pixel of the
+// band) and its tone-map staging (4 bytes a pixel), and the light cache (a float a leaf) with its
+// partial sums (a float a leaf per 64 samples) when the scene reads it.
+struct BackendMemory {
+  uint64_t octree = 0, film = 0, light_cache = 0;
+  uint64_t total() const { return octree + film + light_cache; }
+};
+BackendMemory backend_memory(const Octree& tree, const Scene& scene, const FrameSettings& frame);
 
 class Renderer {
  public:
@@ -62,6 +80,9 @@ class Renderer {
   // The same film when it lives in device memory and can tone-map into it; null on the CPU.
   virtual DeviceFilm* device_film() = 0;
   virtual RenderStats stats() const = 0;
+  // A backend with memory of its own (a GPU): its free and total bytes now, true. The CPU
+  // backend: false (its buffers are host memory, within --max-memory-mb).
+  virtual bool device_memory(uint64_t& free_bytes, uint64_t& total_bytes) const = 0;
   // Benchmark: traverses every pixel's primary ray (no jitter) `repeats` times, counting loop
   // steps; returns seconds (CUDA events on the GPU) and the total steps.
   virtual double time_primary_traversal(uint32_t repeats, uint64_t& steps) = 0;

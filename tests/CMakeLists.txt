@@ -25,6 +25,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh)
   add_test(NAME cli.bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
            $<TARGET_FILE:octocloud> ${CMAKE_CURRENT_SOURCE_DIR}/data ${PROJECT_SOURCE_DIR}/assets)
 endif()
+# A render split into tiles and sample ranges, run as independent jobs by GNU parallel and
+# merged: the whole image again (bit for bit for tiles).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/split_merge_test.sh)
+  add_test(NAME cli.split_merge COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/split_merge_test.sh
+           $<TARGET_FILE:octocloud> ${PROJECT_SOURCE_DIR}/assets)
+endif()
 
 # The layer check (cmake/check_layers.cmake) on probe files, with the real layers' rules: an
 # upward include is refused with a message naming it, includes that go down pass.

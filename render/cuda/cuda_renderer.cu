@@ -83,6 +83,24 @@ class CudaDevice {
   }
   void synchronize() { CUDA_CHECK(cudaStreamSynchronize(stream_)); }
 
+  // The device's free and total memory (cudaMemGetInfo), bytes.
+  bool memory(uint64_t& free_bytes, uint64_t& total_bytes) const {
+    size_t f = 0, t = 0;
+    CUDA_CHECK(cudaMemGetInfo(&f, &t));
+    free_bytes = f;
+    total_bytes = t;
+    return true;
+  }
+  // Throws oc::Error before an allocation of `bytes` that the device's free memory cannot hold.
+  void check_room(uint64_t bytes, const char* what) const {
+    uint64_t f = 0, t = 0;
+    memory(f, t);
+    if (bytes > f)
+      throw Error(std::string("out of GPU memory: ") + what + " needs " +
+                  std::to_string((bytes + 1048575) / 1048576) + " MiB, " + name_ + " has " +
+                  std::to_string(f / 1048576) + " MiB free of " + std::to_string(t / 1048576));
+  }
+
   template <class T>
   void upload(Buffer<T>& b, const std::vector<T>& host, const char* what) {
     synchronize();  // no kernel still reads the old contents

@@ -16,10 +16,11 @@ struct WavefrontGenerate {
   RenderParams params;
   PathState* paths;
   uint32_t* queue;
-  uint32_t sample;
-  __device__ void operator()(uint32_t pixel) const {
+  uint32_t sample;                                    // index in the progressive sequence
+  __device__ void operator()(uint32_t pixel) const {  // pixel of the film
     const int w = params.camera.width;
-    paths[pixel] = path_begin(params, int(pixel % uint32_t(w)), int(pixel / uint32_t(w)), sample);
+    const uint32_t q = pixel + params.pixel_offset;  // pixel of the whole image
+    paths[pixel] = path_begin(params, int(q % uint32_t(w)), int(q / uint32_t(w)), sample);
     queue[pixel] = pixel;
   }
 };
@@ -50,14 +51,15 @@ class Wavefront {
  public:
   void render(const RenderParams& params, const FilmView& film, uint32_t first_sample,
               uint32_t samples, int block, cudaStream_t stream) {
-    const uint32_t n = uint32_t(params.camera.width) * uint32_t(params.camera.height);
+    const uint32_t n = film.width * film.height;  // the film's pixels (a band of rows or all)
     paths_.resize(n, "the wavefront's path states");
     queue_a_.resize(n, "the wavefront's queues");
     queue_b_.resize(n, "the wavefront's queues");
     counter_.resize(1, "the wavefront's counter");
     for (uint32_t s = 0; s < samples; ++s) {
       cuda_parallel_for(n,
-                        WavefrontGenerate{params, paths_.get(), queue_a_.get(), first_sample + s},
+                        WavefrontGenerate{params, paths_.get(), queue_a_.get(),
+                                          params.sample_offset + first_sample + s},
                         block, stream, "wavefront generate");
       uint32_t live = n;
       uint32_t* in = queue_a_.get();

@@ -31,7 +31,7 @@ TEST(FieldCount, CountsTheFieldsOfAggregates) {
   static_assert(field_count<Empty>() == 0);
   // The guarded structs themselves (each guard in its .cpp asserts the same numbers).
   static_assert(field_count<Camera>() == 4);
-  static_assert(field_count<FrameSettings>() == 5);
+  static_assert(field_count<FrameSettings>() == 8);
   static_assert(field_count<Scene>() == 24);
   SUCCEED();
 }

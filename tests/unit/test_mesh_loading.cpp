@@ -489,6 +489,75 @@ TEST(MeshLoadPly, AnyScalarTypesAndPolygonFans) {
   }
 }
 
+// The binary readers' fast paths (float x, y, z vertices copied whole; uchar-count 32-bit index
+// triangles read straight from the buffer) against the general ascii path: a file of several
+// MiB, so records straddle the 1 MiB buffer's refills, with quads, a pentagon, degenerate
+// triangles (dropped) and empty lists among the triangles, int and uint indices, both byte
+// orders, plain and gzip.
+TEST(MeshLoadPly, LargeBinaryFastPathsMatchTheGeneralPath) {
+  TempDir dir;
+  const uint32_t nv = 200003;
+  std::mt19937 rng(7);
+  std::vector<std::vector<double>> faces;
+  for (uint32_t i = 0; i < 400009; ++i) {
+    const uint32_t a = rng() % nv, b = rng() % nv, c = rng() % nv;
+    if (i % 997 == 5)
+      faces.push_back({double(a), double(b), double(c), double(rng() % nv)});  // a quad
+    else if (i % 1999 == 7)
+      faces.push_back({double(a), double(b), double(c), double(a), double(b)});  // a pentagon
+    else if (i % 1499 == 3)
+      faces.push_back({double(a), double(a), double(c)});  // degenerate: dropped
+    else if (i % 4999 == 11)
+      faces.push_back({});  // an empty list
+    else
+      faces.push_back({double(a), double(b), double(c)});
+  }
+  for (const std::string index_type : {"int", "uint"}) {
+    oc::Mesh reference;
+    for (Fmt f : kAllFormats) {
+      std::string ply = std::string("ply\nformat ") + format_name(f) + " 1.0\nelement vertex " +
+                        std::to_string(nv) +
+                        "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+                        std::to_string(faces.size()) + "\nproperty list uchar " + index_type +
+                        " vertex_indices\nend_header\n";
+      Body body(f);
+      for (uint32_t v = 0; v < nv; ++v)
+        body.put("float", 0.001 * v).put("float", -0.5 * v).put("float", 1.0 / (v + 1)).end();
+      for (const auto& face : faces) body.list("uchar", index_type, face).end();
+      ply += body.str();
+      const std::string name = std::string("big-") + index_type + "-" + format_name(f) + ".ply";
+      const oc::Mesh m = oc::load_mesh(dir.write(name, ply));
+      EXPECT_GT(m.triangles.size(), 400000u);
+      if (f == Fmt::kAscii) {
+        reference = m;
+        continue;
+      }
+      SCOPED_TRACE(name);
+      expect_same(m, reference);
+      expect_same(oc::load_mesh(dir.write_gz(name + ".gz", ply)), reference);
+    }
+  }
+}
+
+// An index out of range or negative deep inside the fast path fails with the face's number.
+TEST(MeshLoadPly, FastPathIndexErrorsNameTheFace) {
+  TempDir dir;
+  for (const std::string bad : {"7", "-1"}) {
+    std::string ply =
+        "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty "
+        "float y\nproperty float z\nelement face 300000\nproperty list uchar int "
+        "vertex_indices\nend_header\n";
+    Body body(Fmt::kLittle);
+    for (int v = 0; v < 3; ++v) body.put("float", v).put("float", v * v).put("float", 1);
+    for (int i = 0; i < 300000; ++i)
+      body.list("uchar", "int", {0, 1, i == 123456 ? std::stod(bad) : 2.0});
+    ply += body.str();
+    const std::string err = load_error(dir.write("bad.ply", ply));
+    EXPECT_TRUE(contains(err, "face 123456")) << err;
+    EXPECT_TRUE(contains(err, bad == "7" ? "out of range" : "negative")) << err;
+  }
+}
+
 TEST(MeshLoadPly, FacesBeforeVerticesAndNegativeCoordinateTypes) {
   TempDir dir;
   for (Fmt f : kAllFormats) {

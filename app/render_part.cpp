@@ -1,0 +1,230 @@
+#include "app/render_part.h"
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "app/atomic_file.h"
+#include "base/check.h"
+#include "base/field_count.h"
+#include "mesh/input_limits.h"
+
+namespace oc {
+
+namespace {
+
+using nlohmann::json;
+
+json vec_json(const Vec3& v) {
+  return {v.x, v.y, v.z};
+}
+
+// Every field of the scene (the guard fails when one is added and not written here).
+static_assert(field_count<Scene>() == 24, "Scene changed: update scene_json");
+json scene_json(const Scene& s) {
+  return {{"sky", vec_json(s.sky)},
+          {"ground", s.ground},
+          {"ground_y", s.ground_y},
+          {"ground_albedo", vec_json(s.ground_albedo)},
+          {"light_position", vec_json(s.light_position)},
+          {"light_intensity", vec_json(s.light_intensity)},
+          {"light_radius", s.light_radius},
+          {"sphere", s.sphere},
+          {"sphere_center", vec_json(s.sphere_center)},
+          {"sphere_radius", s.sphere_radius},
+          {"sphere_material", enum_name(kSphereMaterialNames, s.sphere_material)},
+          {"sphere_ior", s.sphere_ior},
+          {"sphere_tint", vec_json(s.sphere_tint)},
+          {"alpha", s.alpha},
+          {"cloud_albedo", vec_json(s.cloud_albedo)},
+          {"threshold", s.threshold},
+          {"light_estimator", enum_name(kEstimatorNames, s.estimator)},
+          {"light_cache_samples", s.light_cache_samples},
+          {"max_bounces", s.max_bounces},
+          {"medium", enum_name(kCloudModelNames, s.model)},
+          {"sigma_t", s.sigma_t},
+          {"g", s.g},
+          {"density", enum_name(kDensityNames, s.density)},
+          {"max_volume_bounces", s.max_volume_bounces}};
+}
+
+static_assert(field_count<Camera>() == 4, "Camera changed: update render_identity");
+
+template <class T>
+void hash_bytes(uint64_t& h, const std::vector<T>& v) {
+  const unsigned char* p = reinterpret_cast<const unsigned char*>(v.data());
+  const size_t n = v.size() * sizeof(T);
+  for (size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 0x100000001b3ull;
+  }
+  // The length too, so that moving bytes between the arrays changes the hash.
+  for (int k = 0; k < 8; ++k) {
+    h ^= (uint64_t(n) >> (8 * k)) & 0xffu;
+    h *= 0x100000001b3ull;
+  }
+}
+
+template <class T>
+T field(const json& j, const char* key, const std::string& path) {
+  if (!j.contains(key))
+    throw Error(printable_path(path) + ": not an octocloud part description (no '" + key + "')");
+  try {
+    return j.at(key).get<T>();
+  } catch (const json::exception&) {
+    throw Error(printable_path(path) + ": '" + key + "' has the wrong type");
+  }
+}
+
+}  // namespace
+
+TileSpec parse_tile(const std::string& text) {
+  TileSpec t;
+  char slash = 0, extra = 0;
+  long long i = -1, n = -1;
+  std::istringstream in(text);
+  if (!(in >> i >> slash >> n) || slash != '/' || (in >> extra) || n < 1 || n > 1000000 || i < 0 ||
+      i >= n)
+    throw Error("--tile expects I/N with 0 <= I < N <= 1000000 (tile I of N bands of rows), got '" +
+                text + "'");
+  t.index = int(i);
+  t.count = int(n);
+  return t;
+}
+
+void tile_rows(const TileSpec& tile, int height, int& row_begin, int& rows) {
+  if (tile.count > height)
+    throw Error("--tile " + std::to_string(tile.index) + "/" + std::to_string(tile.count) +
+                ": more tiles than the image's " + std::to_string(height) + " rows");
+  const int64_t h = height;
+  row_begin = int(h * tile.index / tile.count);
+  rows = int(h * (tile.index + 1) / tile.count) - row_begin;
+}
+
+SampleRange parse_spp_range(const std::string& text) {
+  char colon = 0, extra = 0;
+  long long a = -1, b = -1;
+  std::istringstream in(text);
+  if (!(in >> a >> colon >> b) || colon != ':' || (in >> extra) || a < 0 || b <= a || b > 100000000)
+    throw Error(
+        "--spp-range expects A:B with 0 <= A < B <= 100000000 (samples A to B-1 of the sequence), "
+        "got '" +
+        text + "'");
+  return SampleRange{uint32_t(a), uint32_t(b)};
+}
+
+std::string part_info_path(const std::string& image_path) {
+  return image_path + ".json";
+}
+
+std::string octree_content_hash(const Octree& tree) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  hash_bytes(h, tree.nodes);
+  hash_bytes(h, tree.leaf_codes);
+  hash_bytes(h, tree.coverage);
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+json render_identity(const RenderJob& job, const Octree& tree) {
+  return {{"scene", scene_json(job.scene)},
+          {"camera",
+           {{"eye", vec_json(job.camera.eye)},
+            {"target", vec_json(job.camera.target)},
+            {"up", vec_json(job.camera.up)},
+            {"fov_y_deg", job.camera.fov_y_deg}}},
+          {"frame",
+           {{"width", job.frame.width},
+            {"height", job.frame.height},
+            {"seed", job.frame.seed},
+            {"jitter", job.frame.jitter},
+            {"aov", enum_name(kAovNames, job.frame.aov)}}},
+          {"octree",
+           {{"resolution", tree.header.resolution},
+            {"fill", fill_name(tree.fill)},
+            {"leaves", tree.header.leaf_count},
+            {"content_hash", octree_content_hash(tree)}}}};
+}
+
+void write_part_info(const std::string& path, const PartInfo& p) {
+  const json j = {{"octocloud_part", 1},
+                  {"width", p.width},
+                  {"height", p.height},
+                  {"row_begin", p.row_begin},
+                  {"rows", p.rows},
+                  {"tile", {p.tile_index, p.tile_count}},
+                  {"spp_range", {p.spp_begin, p.spp_end}},
+                  {"spp", p.spp_end - p.spp_begin},
+                  {"spp_asked_end", p.spp_asked_end},
+                  {"dropped_samples", p.dropped_samples},
+                  {"exposure", p.exposure},
+                  {"backend", p.backend},
+                  {"device", p.device},
+                  {"render", p.render}};
+  const std::string text = j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+  write_file_atomic(path, text.data(), text.size());
+}
+
+PartInfo read_part_info(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw Error(printable_path(path) +
+                ": cannot open the part description (a part is rendered with --tile or "
+                "--spp-range, which write IMAGE.json beside the image)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (text.str().size() > (16u << 20)) throw Error(printable_path(path) + ": too large");
+  json j;
+  try {
+    j = json::parse(text.str());
+  } catch (const json::exception&) {
+    throw Error(printable_path(path) + ": not JSON");
+  }
+  if (!j.is_object() || !j.contains("octocloud_part"))
+    throw Error(printable_path(path) + ": not an octocloud part description");
+  PartInfo p;
+  p.width = field<int>(j, "width", path);
+  p.height = field<int>(j, "height", path);
+  p.row_begin = field<int>(j, "row_begin", path);
+  p.rows = field<int>(j, "rows", path);
+  const auto tile = field<std::vector<int>>(j, "tile", path);
+  const auto range = field<std::vector<uint32_t>>(j, "spp_range", path);
+  if (tile.size() != 2 || range.size() != 2)
+    throw Error(printable_path(path) + ": 'tile' and 'spp_range' must be pairs");
+  p.tile_index = tile[0];
+  p.tile_count = tile[1];
+  p.spp_begin = range[0];
+  p.spp_end = range[1];
+  p.spp_asked_end = field<uint32_t>(j, "spp_asked_end", path);
+  p.dropped_samples = field<double>(j, "dropped_samples", path);
+  p.exposure = field<float>(j, "exposure", path);
+  p.backend = field<std::string>(j, "backend", path);
+  p.device = field<std::string>(j, "device", path);
+  if (!j.contains("render") || !j["render"].is_object())
+    throw Error(printable_path(path) + ": not an octocloud part description (no 'render')");
+  p.render = j["render"];
+  if (p.width < 1 || p.height < 1 || p.width > 65536 || p.height > 65536 || p.row_begin < 0 ||
+      p.rows < 1 || p.row_begin + p.rows > p.height || p.spp_end < p.spp_begin)
+    throw Error(printable_path(path) + ": inconsistent sizes, rows or sample range");
+  return p;
+}
+
+std::string first_difference(const json& a, const json& b, const std::string& where) {
+  if (a.is_object() && b.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      const std::string key = where.empty() ? it.key() : where + "." + it.key();
+      if (!b.contains(it.key())) return key + ": missing in one part";
+      const std::string d = first_difference(it.value(), b.at(it.key()), key);
+      if (!d.empty()) return d;
+    }
+    for (auto it = b.begin(); it != b.end(); ++it)
+      if (!a.contains(it.key()))
+        return (where.empty() ? it.key() : where + "." + it.key()) + ": missing in one part";
+    return "";
+  }
+  if (a == b) return "";
+  return (where.empty() ? std::string("value") : where) + ": " + a.dump() + " vs " + b.dump();
+}
+
+}  // namespace oc
