@@ -24,7 +24,7 @@ namespace {
 // "Sane size" limits. Vertex indices are uint32_t, so a mesh cannot address more vertices than
 // that; 2^30 triangles is already 12 GiB of index data, far beyond anything octocloud voxelises.
 constexpr uint64_t kMaxVertices = std::numeric_limits<uint32_t>::max();
-constexpr uint64_t kMaxTriangles = uint64_t(1) << 30;
+constexpr uint64_t kMaxTriangles = detail::kMaxTriangles;
 
 std::string name_of(const Mesh& mesh) {
   return mesh.source.empty() ? "<mesh>" : mesh.source;

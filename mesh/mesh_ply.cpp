@@ -531,7 +531,8 @@ class BodyReader {
         mesh_(mesh),
         swap_((h.format == Format::kBinaryLittle) != host_is_little_endian()),
         num_vertices_(h.elements[l.vertex].count),
-        fan_(mesh, in.limits()) {}
+        fan_(mesh, in.limits()),
+        max_mesh_bytes_(in.limits().max_mesh_bytes) {}
 
   void run() {
     for (size_t i = 0; i < h_.elements.size(); ++i) {
@@ -672,10 +673,19 @@ class BodyReader {
           if (idx < 0 || uint64_t(idx) >= num_vertices_)
             add_index(idx, i);  // fails with the message
         }
-        fan_.begin();
-        fan_.add(v[0]);
-        fan_.add(v[1]);
-        fan_.add(v[2]);
+        // FanBuilder's rule for one triangle, inline: repeated vertices drop it; the count and
+        // the memory budget are checked as it does.
+        if (v[0] != v[1] && v[1] != v[2] && v[0] != v[2]) {
+          const uint64_t t = mesh_.triangles.size();
+          if (t >= detail::kMaxTriangles || (mesh_.positions.size() + t + 1) * 12u > max_mesh_bytes_) {
+            fan_.begin();  // the general rule, which throws the message
+            fan_.add(v[0]);
+            fan_.add(v[1]);
+            fan_.add(v[2]);
+          } else {
+            mesh_.triangles.push_back({v[0], v[1], v[2]});
+          }
+        }
         used += kRecord;
         ++i;
       }
@@ -843,6 +853,7 @@ class BodyReader {
   const bool swap_;
   const uint64_t num_vertices_;
   detail::FanBuilder fan_;
+  const uint64_t max_mesh_bytes_;
 };
 
 }  // namespace

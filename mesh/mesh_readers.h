@@ -10,6 +10,9 @@
 
 namespace oc::detail {
 
+// 2^30 triangles is already 12 GiB of index data, far beyond anything octocloud voxelises.
+constexpr uint64_t kMaxTriangles = uint64_t(1) << 30;
+
 // An open regular file (open_regular_file): the readers own and close fd.
 struct OpenFile {
   std::string path;  // for messages (printable)
