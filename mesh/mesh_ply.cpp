@@ -677,7 +677,8 @@ class BodyReader {
         // the memory budget are checked as it does.
         if (v[0] != v[1] && v[1] != v[2] && v[0] != v[2]) {
           const uint64_t t = mesh_.triangles.size();
-          if (t >= detail::kMaxTriangles || (mesh_.positions.size() + t + 1) * 12u > max_mesh_bytes_) {
+          if (t >= detail::kMaxTriangles ||
+              (mesh_.positions.size() + t + 1) * 12u > max_mesh_bytes_) {
             fan_.begin();  // the general rule, which throws the message
             fan_.add(v[0]);
             fan_.add(v[1]);
