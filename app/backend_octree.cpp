@@ -33,10 +33,10 @@ bool gpu_build_asked() {
 
 }  // namespace
 
-BackendOctree build_octree_for(const Renderer& renderer, const Mesh& mesh,
-                               const BuildOptions& opt) {
+BackendOctree build_octree_for(const Renderer& renderer, const Mesh& mesh, const BuildOptions& opt,
+                               bool host_arrays) {
   BackendOctree out;
-  const bool cpu_forced = !gpu_build_asked();
+  const bool cpu_forced = !gpu_build_asked() || host_arrays;
 #if defined(OC_HAVE_CUDA)
   if (renderer.backend() == Backend::Cuda && !cpu_forced) {
     validate_mesh(mesh);

@@ -34,9 +34,11 @@ struct BackendOctree {
   void install(Renderer& renderer) const;
 };
 
-// Builds for `renderer` (its backend chooses where). Throws oc::Error as build_octree does; a
-// budget refusal is the CPU builder's, before anything is allocated.
-BackendOctree build_octree_for(const Renderer& renderer, const Mesh& mesh, const BuildOptions& opt);
+// Builds for `renderer` (its backend chooses where; on the CPU when `host_arrays` asks for the
+// arrays in host memory, as a split render's content hash does). Throws oc::Error as build_octree
+// does; a budget refusal is the CPU builder's, before anything is allocated.
+BackendOctree build_octree_for(const Renderer& renderer, const Mesh& mesh, const BuildOptions& opt,
+                               bool host_arrays = false);
 
 // Octrees for the viewer's builder thread (one thread uses a session): on the GPU when asked and
 // possible, the mesh uploaded once per mesh; each result also in host memory for the wireframe,

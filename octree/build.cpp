@@ -226,6 +226,7 @@ void check_octree_budget(const NormalizedMesh& nm, const BuildOptions& opt) {
     if (opt.budget_note.empty()) s << " (or raise --max-octree-mb)";
     throw Error(s.str());
   }
+  if (opt.on_estimate) opt.on_estimate(est);
 }
 
 Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
