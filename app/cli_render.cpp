@@ -1,6 +1,5 @@
 // `octocloud render`: load, build, render progressively, write the image and the figures.
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "app/atomic_file.h"
@@ -19,6 +19,7 @@
 #include "app/progress.h"
 #include "app/renderer_factory.h"
 #include "app/turntable.h"
+#include "app/video_encode.h"
 #include "base/check.h"
 #include "mesh/input_limits.h"
 
@@ -84,41 +85,6 @@ uint64_t frame_bytes(const RenderJob& job) {
 
 constexpr long long kMaxTurntableFrames = 100000;
 
-std::string make_temp_folder(const std::string& stem) {
-  std::string t = (std::filesystem::temp_directory_path() / (stem + "-XXXXXX")).string();
-  if (!mkdtemp(t.data())) throw Error("cannot create a temporary folder: " + t);
-  return t;
-}
-
-// ffmpeg -framerate 30 -i DIR/%06d.png OUT (even width and height for yuv420p), run without a
-// shell; throws with its exit status when it fails.
-void encode_video(const std::string& ffmpeg, const FramePattern& frames, int count,
-                  const std::string& out) {
-  const std::string input = frames.prefix + "%06d" + frames.suffix;
-  std::vector<std::string> args = {
-      ffmpeg,     "-y",      "-loglevel", "error", "-framerate",
-      "30",       "-i",      input,       "-vf",   "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-      "-pix_fmt", "yuv420p", out};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::cerr << "encoding " << count << " frames with " << ffmpeg << "\n";
-  const pid_t pid = ::fork();
-  if (pid < 0) throw Error(std::string("cannot start ffmpeg: ") + std::strerror(errno));
-  if (pid == 0) {
-    ::execv(ffmpeg.c_str(), argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw Error(printable_path(out) + ": ffmpeg failed (" +
-                (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
-                                   : std::string("killed by a signal")) +
-                ")");
-}
-
 }  // namespace
 
 int run_render(const RenderFlags& f) {
@@ -127,7 +93,7 @@ int run_render(const RenderFlags& f) {
   if (job.out.empty()) throw Error("render needs --out FILE (.png, .pfm or .exr)");
   const bool turntable = f.o_turntable && f.o_turntable->count();
   FramePattern frames;
-  std::string ffmpeg, video_dir;
+  std::string ffmpeg;
   if (turntable) {  // the pattern, the frame count and ffmpeg before any work
     if (f.turntable < 1 || f.turntable > kMaxTurntableFrames)
       throw Error("--turntable must be a number of frames between 1 and " +
@@ -297,18 +263,9 @@ int run_render(const RenderFlags& f) {
   // One still, or the turntable's frames: each a full render of job.spp samples from the
   // start camera turned about the target (app/turntable.h); the octree and light cache stay.
   const int frame_count = turntable ? int(f.turntable) : 1;
-  if (turntable && frames.video) video_dir = make_temp_folder("octocloud-turntable");
-  struct RemoveFolder {
-    const std::string& dir;
-    ~RemoveFolder() {
-      std::error_code ec;
-      if (!dir.empty()) std::filesystem::remove_all(dir, ec);
-    }
-  } remove_video_dir{video_dir};
-  FramePattern video_frames;
-  video_frames.prefix = video_dir + "/";
-  video_frames.suffix = ".png";
-  video_frames.width = 6;
+  std::optional<TemporaryFolder> video_dir;  // a .mp4's frames, removed at the end
+  if (turntable && frames.video) video_dir.emplace("octocloud-turntable");
+  const FramePattern video_frames = video_frame_pattern(video_dir ? video_dir->path() : "");
   const auto t_all = std::chrono::steady_clock::now();
   bool interrupted = false;
   double sps = 0;
@@ -357,6 +314,12 @@ int run_render(const RenderFlags& f) {
     std::cerr << "rendered " << (frame_index + 1) << " of " << frame_count << " turntable frames, "
               << job.frame.width << "x" << job.frame.height << " at " << job.spp << " spp, in "
               << all << " s\n";
+  }
+  if (interrupted && frames.video) {  // the frames were temporary: nothing of them is left
+    std::cerr << "octocloud: interrupted at frame " << (frame_index + 1) << " of " << frame_count
+              << "; no video written"
+              << (job.stats.empty() ? "" : "; wrote " + printable_path(job.stats)) << "\n";
+    return 130;
   }
   if (interrupted) {
     std::cerr << "octocloud: interrupted at " << renderer->samples_done() << " of " << job.spp

@@ -2,7 +2,8 @@
 # `octocloud render --turntable N`: N frames written by the pattern, frame 0 equal to the still,
 # frame 1 of 4 equal to a still from the camera turned a quarter about the up axis (to rounding:
 # its eye's third coordinate is 1e-16, not 0), .mp4 through ffmpeg on PATH (a stand-in ffmpeg
-# that checks what it is given; a clear error without one), bad N and patterns refused.
+# that checks what it is given; a clear error without one; the real one, checked with ffprobe,
+# where it is installed), bad N and patterns refused.
 #   turntable_test.sh OCTOCLOUD OC_IMAGE_DIFF ASSET_DIR
 set -u
 bin=$1
@@ -49,8 +50,11 @@ if [ $rc -eq 1 ] && grep -q "ffmpeg" "$tmp/err" && [ ! -e "$tmp/turn.mp4" ]; the
 mkdir -p "$tmp/fakebin"
 cat >"$tmp/fakebin/ffmpeg" <<'FAKE'
 #!/usr/bin/env bash
-in="" out="${@: -1}"
-while [ $# -gt 0 ]; do [ "$1" = "-i" ] && in=$2; shift; done
+# Paths come as file:PATH; -nostdin must be there (else ffmpeg reads the terminal).
+in="" out="${@: -1}" nostdin=no
+while [ $# -gt 0 ]; do [ "$1" = "-i" ] && in=$2; [ "$1" = "-nostdin" ] && nostdin=yes; shift; done
+in=${in#file:} out=${out#file:}
+[ $nostdin = yes ] || { echo "no -nostdin" >&2; exit 4; }
 dir=$(dirname "$in")
 n=$(ls "$dir"/*.png | wc -l)
 [ -s "$dir/000000.png" ] || { echo "no first frame" >&2; exit 3; }
@@ -59,11 +63,28 @@ FAKE
 chmod +x "$tmp/fakebin/ffmpeg"
 if PATH="$tmp/fakebin:$PATH" "$bin" render "${base[@]}" --turntable 3 --out "$tmp/turn.mp4" >"$tmp/out" 2>"$tmp/err" &&
   grep -q "^3 frames from .*%06d.png" "$tmp/turn.mp4" && grep -qx "$tmp/turn.mp4" "$tmp/out"; then ok; else bad "mp4 through ffmpeg: $(cat "$tmp/err") $(cat "$tmp/turn.mp4" 2>/dev/null)"; fi
-# A failing ffmpeg is reported.
-printf '#!/bin/sh\nexit 5\n' >"$tmp/fakebin/ffmpeg"
-PATH="$tmp/fakebin:$PATH" "$bin" render "${base[@]}" --turntable 2 --out "$tmp/fail.mp4" >/dev/null 2>"$tmp/err"
+# A failing ffmpeg (after writing part of its output) is reported; the video there stays.
+printf '#!/bin/sh\nfor a; do out=$a; done; echo partial > "${out#file:}"; exit 5\n' >"$tmp/fakebin/ffmpeg"
+PATH="$tmp/fakebin:$PATH" "$bin" render "${base[@]}" --turntable 2 --out "$tmp/turn.mp4" >/dev/null 2>"$tmp/err"
 rc=$?
 [ $rc -eq 1 ] && grep -q "ffmpeg failed (exit status 5)" "$tmp/err" && ok || bad "failing ffmpeg: exit $rc, $(cat "$tmp/err")"
+grep -q "^3 frames from" "$tmp/turn.mp4" && ok || bad "a failed encode replaced the earlier video: $(cat "$tmp/turn.mp4")"
+[ -z "$(ls -A "$tmp" | grep partial)" ] && ok || bad "a failed encode left its partial file: $(ls -A "$tmp")"
+
+# The real ffmpeg where it is installed: a playable .mp4 with every frame, odd sizes padded to
+# even, under a name ffmpeg would otherwise read as a protocol (take:1), with a '%' in the
+# folder and in TMPDIR (ffmpeg reads its input name printf-style).
+if command -v ffmpeg >/dev/null && command -v ffprobe >/dev/null; then
+  mkdir -p "$tmp/100%" "$tmp/tmp%d"
+  probe() { ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=codec_name,nb_read_frames,width,height -of csv=p=0 "$1"; }
+  if (cd "$tmp/100%" && TMPDIR="$tmp/tmp%d" "$bin" render "${look[@]}" --eye 0,0.3,2 --size 41x31 --turntable 8 --out take:1.mp4 >"$tmp/out" 2>"$tmp/err"); then ok; else bad "mp4 through the real ffmpeg: $(cat "$tmp/err")"; fi
+  p=$(probe "$tmp/100%/take:1.mp4" 2>&1)
+  echo "ffprobe of the 8-frame 41x31 turntable: $p"
+  case "$p" in *,42,32,8 | *,42,32,8,*) ok ;; *) bad "ffprobe: expected 42x32 and 8 frames, got '$p'" ;; esac
+  [ -z "$(ls -A "$tmp/tmp%d")" ] && ok || bad "the temporary frames were left: $(ls -A "$tmp/tmp%d")"
+else
+  echo "no ffmpeg/ffprobe installed: the real encode is not tested"
+fi
 
 # Bad input: one line, exit 1, nothing rendered.
 expect_error() {  # what pattern args...
@@ -81,8 +102,9 @@ expect_error "two frame numbers" "more than one" --turntable 2 --out "$tmp/a%d-%
 expect_error "other directive" "frame number" --turntable 2 --out "$tmp/a%s.png"
 expect_error "bad frame format" "unsupported" --turntable 2 --out "$tmp/a%04d.jpg"
 expect_error "checkpoint" "checkpoint" --turntable 2 --checkpoint 1 --out "$tmp/a%d.png"
+expect_error "number in a folder" "in the file name" --turntable 2 --out "$tmp/take%d/a.png"
 expect_error "uncreatable folder" "cannot create" --turntable 2 --out "/proc/nope/%d.png"
-[ ! -e "$tmp/a0.png" ] && ok || bad "a refused turntable wrote a frame"
+[ ! -e "$tmp/a0.png" ] && [ ! -e "$tmp/take0" ] && ok || bad "a refused turntable wrote a frame"
 
 echo "turntable: $pass passed, $fail failed"
 [ $fail -eq 0 ]
