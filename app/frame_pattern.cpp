@@ -58,6 +58,11 @@ FramePattern parse_frame_pattern(const std::string& out) {
     throw Error(name +
                 ": --turntable --out needs a frame number (%d or %04d, e.g. frames/%04d.png) or "
                 "a .mp4 file");
+  // One folder for all frames: it is made (and checked) once, before the first frame renders.
+  if (p.suffix.find('/') != std::string::npos)
+    throw Error(name +
+                ": --turntable: the frame number must be in the file name, not in a folder "
+                "(frames/%04d.png)");
   if (image_format_of(p.suffix) == ImageFormat::Unknown)
     throw Error(name + ": --turntable: unsupported frame format (use .png, .pfm, .exr or .mp4)");
   return p;

@@ -15,7 +15,8 @@ struct FramePattern {
 };
 
 // Checks and splits `out`; throws oc::Error naming what is wrong: no frame number, two of them,
-// another % directive, an unsupported image extension (.png, .pfm, .exr), a width over 9.
+// another % directive, a number in a folder name, an unsupported image extension (.png,
+// .pfm, .exr), a width over 9.
 FramePattern parse_frame_pattern(const std::string& out);
 // The file name of frame k (k >= 0).
 std::string frame_path(const FramePattern& p, int k);

@@ -72,12 +72,18 @@ TEST(FramePattern, NumbersAndVideo) {
 
 TEST(FramePattern, BadPatternsAreRefused) {
   for (const char* bad : {"frames/x.png", "a%d%d.png", "a%s.png", "a%5d.png", "a%0d.png",
-                          "a%04d.jpg", "a%04d", "a%", "a%012d.png"})
+                          "a%04d.jpg", "a%04d", "a%", "a%012d.png", "take%d/a.png"})
     EXPECT_THROW(parse_frame_pattern(bad), Error) << bad;
   try {
     parse_frame_pattern("frames/x.png");
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("%04d"), std::string::npos) << e.what();
+  }
+  try {  // each frame in its own folder would be made and checked only after frame 0 rendered
+    parse_frame_pattern("take%d/a.png");
+    ADD_FAILURE() << "a frame number in a folder name was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("in the file name"), std::string::npos) << e.what();
   }
 }
 
