@@ -95,13 +95,19 @@ std::string ViewerHandoff::save_scene(int fw, int fh) {
 
 void ViewerHandoff::copy_command(int fw, int fh) {
   const std::string scene = save_scene(fw, fh);
-  if (scene.empty()) return;
-  RenderJob job;
-  load_scene_file(scene, job);  // the spp as written
-  // render-<scene name>.png beside the scene: not taken for one of the viewer's screenshots.
-  const std::filesystem::path sp(scene);
-  const std::string out = (sp.parent_path() / ("render-" + sp.stem().string() + ".png")).string();
-  last_command_ = reproduce_command(scene, job, out);
+  if (scene.empty()) return;  // save_scene said why
+  try {
+    RenderJob job;
+    load_scene_file(scene, job);  // the spp as written
+    // render-<scene name>.png beside the scene: not taken for one of the viewer's screenshots.
+    const std::filesystem::path sp(scene);
+    const std::string out = (sp.parent_path() / ("render-" + sp.stem().string() + ".png")).string();
+    last_command_ = reproduce_command(scene, job, out);
+  } catch (const std::exception& e) {  // the file just written no longer reads (removed, edited)
+    std::cerr << "octocloud: copy command: " << e.what() << "\n";
+    toasts_.error(std::string("command not copied: ") + e.what());
+    return;
+  }
   glfwSetClipboardString(window_.handle(), last_command_.c_str());
   std::cout << last_command_ << std::endl;
   toasts_.info("copied to the clipboard: " + last_command_);
