@@ -5,7 +5,7 @@
 # - a missing --screenshot-dir is created at start (said on stderr); one that cannot be is
 #   refused at start with exit status 1;
 # - P writes the PNG and, beside it, the accumulated image as .pfm and .exr (the EXR reads back
-#   equal to the PFM);
+#   equal to the PFM; no .exr where the build has no OpenEXR);
 # - after an orbit, Ctrl+S writes a scene file; `octocloud render --scene` of it at the same spp
 #   and seed gives the viewer's PFM (relMSE far under the noise, which another seed shows);
 # - Ctrl+C prints the equivalent command (also put on the clipboard), which runs and writes;
@@ -25,6 +25,9 @@ trap 'if [ -n "${OC_GUI_KEEP:-}" ]; then echo "images kept in $work"; else rm -r
 cd "$work" || exit 1
 export XDG_STATE_HOME="$work/state"  # the recent-models file goes here, not into ~
 common=(--backend cpu --size 480x360 --spp 2)
+# P writes an .exr beside the PNG only where the build has OpenEXR (--version says which).
+exr=no
+"$bin" --version | grep -q "openexr: yes" && exr=yes
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 check() { "$@" || fail "$*"; }
@@ -83,7 +86,11 @@ shot() {
       sleep 0.3  # the .pfm and .exr follow the .png
       cp "$f" "$work/$name.png"
       cp "${f%.png}.pfm" "$work/$name.pfm" || fail "no .pfm beside $f"
-      cp "${f%.png}.exr" "$work/$name.exr" || fail "no .exr beside $f"
+      if [ $exr = yes ]; then
+        cp "${f%.png}.exr" "$work/$name.exr" || fail "no .exr beside $f"
+      elif [ -e "${f%.png}.exr" ]; then
+        fail "an .exr beside $f from a build without OpenEXR"
+      fi
       return
     fi
     sleep 0.3
@@ -92,10 +99,12 @@ shot() {
 }
 shot start
 check $png size start.png 480 360
-r=$(relmse start.exr start.pfm)
-[ "$r" = "0" ] || fail "the viewer's EXR does not read back equal to its PFM (relmse $r)"
 grep -q "^$shots/octocloud-.*spp\.pfm$" out.txt || fail "the .pfm path is not printed on stdout"
-grep -q "^$shots/octocloud-.*spp\.exr$" out.txt || fail "the .exr path is not printed on stdout"
+if [ $exr = yes ]; then
+  r=$(relmse start.exr start.pfm)
+  [ "$r" = "0" ] || fail "the viewer's EXR does not read back equal to its PFM (relmse $r)"
+  grep -q "^$shots/octocloud-.*spp\.exr$" out.txt || fail "the .exr path is not printed on stdout"
+fi
 # Orbit away from the start view, then save the scene.
 xdotool mousemove --window "$wid" 380 200 mousedown 1
 for i in $(seq 1 10); do xdotool mousemove --window "$wid" $((380 + 8 * i)) $((200 + 3 * i)); sleep 0.03; done
