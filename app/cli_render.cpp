@@ -18,6 +18,7 @@
 #include "app/image_io.h"
 #include "app/progress.h"
 #include "app/renderer_factory.h"
+#include "app/temporary_folder.h"
 #include "app/turntable.h"
 #include "app/video_encode.h"
 #include "base/check.h"

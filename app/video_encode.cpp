@@ -33,19 +33,6 @@ std::string escape_percent(const std::string& s) {
 
 }  // namespace
 
-TemporaryFolder::TemporaryFolder(const std::string& stem) {
-  std::string t = (std::filesystem::temp_directory_path() / (stem + "-XXXXXX")).string();
-  if (!mkdtemp(t.data()))
-    throw Error("cannot create a temporary folder " + printable_path(t) + ": " +
-                std::strerror(errno));
-  path_ = t;
-}
-
-TemporaryFolder::~TemporaryFolder() {
-  std::error_code ec;
-  std::filesystem::remove_all(path_, ec);
-}
-
 FramePattern video_frame_pattern(const std::string& folder) {
   FramePattern p;
   p.prefix = folder + "/";

@@ -9,20 +9,6 @@
 
 namespace oc {
 
-// A new empty folder under the temporary directory ($TMPDIR or /tmp), removed with what it
-// holds when this goes out of scope. Throws oc::Error when it cannot be made.
-class TemporaryFolder {
- public:
-  explicit TemporaryFolder(const std::string& stem);
-  ~TemporaryFolder();
-  TemporaryFolder(const TemporaryFolder&) = delete;
-  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
-
 // The frame names inside `folder` that encode_video reads: 000000.png, 000001.png ...
 FramePattern video_frame_pattern(const std::string& folder);
 

@@ -9,20 +9,16 @@
 #include <limits>
 
 #include "app/image_io.h"
+#include "app/temporary_folder.h"
 #include "base/check.h"
 
 namespace oc {
 namespace {
 
-std::string temp_dir() {
-  std::string t = (std::filesystem::temp_directory_path() / "oc-exr-XXXXXX").string();
-  OC_CHECK(mkdtemp(t.data()) != nullptr);
-  return t;
-}
-
 TEST(Exr, FloatsRoundTripUnclamped) {
   if (!have_openexr()) GTEST_SKIP() << "this build has no OpenEXR";
-  const std::string dir = temp_dir();
+  const TemporaryFolder scratch("oc-exr");
+  const std::string& dir = scratch.path();
   const int w = 5, h = 3;
   std::vector<float> rgb(size_t(w) * h * 3);
   for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = float(i) * 0.37f - 4.0f;  // < 0 and > 1
@@ -34,12 +30,12 @@ TEST(Exr, FloatsRoundTripUnclamped) {
   EXPECT_EQ(rw, w);
   EXPECT_EQ(rh, h);
   EXPECT_EQ(back, rgb);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Exr, RenderWritesThePfmFloats) {
   if (!have_openexr()) GTEST_SKIP() << "this build has no OpenEXR";
-  const std::string dir = temp_dir();
+  const TemporaryFolder scratch("oc-exr");
+  const std::string& dir = scratch.path();
   const std::string flags = " render --backend cpu --res 0.05 --size 40x30 --spp 2 --seed 7";
   for (const char* ext : {"pfm", "exr"}) {
     const std::string cmd = std::string("'") + OC_BINARY_PATH + "'" + flags + " --out '" + dir +
@@ -54,7 +50,6 @@ TEST(Exr, RenderWritesThePfmFloats) {
   EXPECT_EQ(ew, pw);
   EXPECT_EQ(eh, ph);
   EXPECT_EQ(exr, pfm);  // float channels: the same floats, rows in the same order
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Exr, UnknownExtensionNamesExr) {

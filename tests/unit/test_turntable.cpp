@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "app/frame_pattern.h"
+#include "app/temporary_folder.h"
 #include "app/turntable.h"
 #include "base/check.h"
 
@@ -90,6 +93,20 @@ TEST(FramePattern, BadPatternsAreRefused) {
 TEST(FramePattern, FindOnPath) {
   EXPECT_FALSE(find_on_path("sh").empty());
   EXPECT_TRUE(find_on_path("octocloud-no-such-program-xyz").empty());
+}
+
+TEST(TemporaryFolder, IsNewAndGoesWithWhatItHolds) {
+  std::string path;
+  {
+    const TemporaryFolder a("oc-tt"), b("oc-tt");
+    path = a.path();
+    EXPECT_NE(a.path(), b.path());
+    EXPECT_TRUE(std::filesystem::is_directory(path));
+    EXPECT_TRUE(std::filesystem::is_empty(path));
+    std::filesystem::create_directories(path + "/sub");
+    std::ofstream(path + "/sub/000000.png") << "x";
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 }  // namespace

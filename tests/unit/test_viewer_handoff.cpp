@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "app/render_job.h"
+#include "app/temporary_folder.h"
 #include "app/viewer_core/bookmarks.h"
 #include "app/viewer_core/recent_models.h"
 #include "app/viewer_core/scene_snapshot.h"
@@ -18,12 +19,6 @@
 
 namespace oc {
 namespace {
-
-std::string temp_dir() {
-  std::string t = (std::filesystem::temp_directory_path() / "oc-handoff-XXXXXX").string();
-  OC_CHECK(mkdtemp(t.data()) != nullptr);
-  return t;
-}
 
 ShownView odd_view() {
   ShownView v;
@@ -47,7 +42,8 @@ ShownView odd_view() {
 }
 
 TEST(ViewerHandoff, SavedSceneReadsBackToTheShownJob) {
-  const std::string dir = temp_dir();
+  const TemporaryFolder scratch("oc-handoff");
+  const std::string& dir = scratch.path();
   const RenderJob a = shown_job(odd_view());
   EXPECT_TRUE(a.light_cache_forced);  // the CLI must not switch the view's cache off
   EXPECT_TRUE(a.build.coverage);
@@ -72,7 +68,6 @@ TEST(ViewerHandoff, SavedSceneReadsBackToTheShownJob) {
   // The command names this executable's folder, the scene and the spp.
   const std::string cmd = reproduce_command(path, a, dir + "/x.png");
   EXPECT_NE(cmd.find(" render --scene '" + path + "' --spp 48 --out '"), std::string::npos) << cmd;
-  std::filesystem::remove_all(dir);
 }
 
 TEST(ViewerHandoff, ShadowRayViewsLeaveTheEstimatorChoice) {
@@ -97,7 +92,8 @@ TEST(ViewerHandoff, Bookmarks) {
 }
 
 TEST(ViewerHandoff, RecentModelsFileKeepsTheLastFew) {
-  const std::string dir = temp_dir();
+  const TemporaryFolder scratch("oc-handoff");
+  const std::string& dir = scratch.path();
   const std::string file = dir + "/state/octocloud/recent-models";
   {
     RecentModels r(file);
@@ -119,7 +115,6 @@ TEST(ViewerHandoff, RecentModelsFileKeepsTheLastFew) {
   setenv("XDG_STATE_HOME", (dir + "/xdg").c_str(), 1);
   EXPECT_EQ(RecentModels::default_file(), dir + "/xdg/octocloud/recent-models");
   unsetenv("XDG_STATE_HOME");
-  std::filesystem::remove_all(dir);
 }
 
 TEST(ViewerHandoff, ToastsExpireErrorsStay) {
@@ -138,14 +133,14 @@ TEST(ViewerHandoff, ToastsExpireErrorsStay) {
 }
 
 TEST(ViewerHandoff, ScreenshotFolderIsCreatedOrRefused) {
-  const std::string dir = temp_dir();
+  const TemporaryFolder scratch("oc-handoff");
+  const std::string& dir = scratch.path();
   EXPECT_TRUE(prepare_screenshot_dir(dir + "/a/b"));
   EXPECT_TRUE(std::filesystem::is_directory(dir + "/a/b"));
   EXPECT_FALSE(prepare_screenshot_dir(dir + "/a/b"));  // already there
   std::ofstream(dir + "/file") << "x";
   EXPECT_THROW(prepare_screenshot_dir(dir + "/file"), Error);
   EXPECT_THROW(prepare_screenshot_dir(dir + "/file/sub"), Error);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
