@@ -6,9 +6,9 @@
 # where it is installed), bad N and patterns refused.
 #   turntable_test.sh OCTOCLOUD OC_IMAGE_DIFF ASSET_DIR
 set -u
-bin=$1
+bin=$(realpath "$1")  # absolute: one case runs from another folder
 diff_tool=$2
-assets=$3
+assets=$(realpath "$3")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 pass=0
@@ -77,7 +77,7 @@ grep -q "^3 frames from" "$tmp/turn.mp4" && ok || bad "a failed encode replaced 
 if command -v ffmpeg >/dev/null && command -v ffprobe >/dev/null; then
   mkdir -p "$tmp/100%" "$tmp/tmp%d"
   probe() { ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=codec_name,nb_read_frames,width,height -of csv=p=0 "$1"; }
-  if (cd "$tmp/100%" && TMPDIR="$tmp/tmp%d" "$bin" render "${look[@]}" --eye 0,0.3,2 --size 41x31 --turntable 8 --out take:1.mp4 >"$tmp/out" 2>"$tmp/err"); then ok; else bad "mp4 through the real ffmpeg: $(cat "$tmp/err")"; fi
+  if (cd "$tmp/100%" && TMPDIR="$tmp/tmp%d" "$bin" render --model "$assets/bunny.obj" --res 0.05 --size 41x31 --spp 2 --backend cpu --turntable 8 --out take:1.mp4 >"$tmp/out" 2>"$tmp/err"); then ok; else bad "mp4 through the real ffmpeg: $(cat "$tmp/err")"; fi
   p=$(probe "$tmp/100%/take:1.mp4" 2>&1)
   echo "ffprobe of the 8-frame 41x31 turntable: $p"
   case "$p" in *,42,32,8 | *,42,32,8,*) ok ;; *) bad "ffprobe: expected 42x32 and 8 frames, got '$p'" ;; esac
