@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "app/frame_pattern.h"
+#include "app/temporary_folder.h"
 #include "app/turntable.h"
 #include "base/check.h"
 
@@ -72,18 +75,38 @@ TEST(FramePattern, NumbersAndVideo) {
 
 TEST(FramePattern, BadPatternsAreRefused) {
   for (const char* bad : {"frames/x.png", "a%d%d.png", "a%s.png", "a%5d.png", "a%0d.png",
-                          "a%04d.jpg", "a%04d", "a%", "a%012d.png"})
+                          "a%04d.jpg", "a%04d", "a%", "a%012d.png", "take%d/a.png"})
     EXPECT_THROW(parse_frame_pattern(bad), Error) << bad;
   try {
     parse_frame_pattern("frames/x.png");
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("%04d"), std::string::npos) << e.what();
   }
+  try {  // each frame in its own folder would be made and checked only after frame 0 rendered
+    parse_frame_pattern("take%d/a.png");
+    ADD_FAILURE() << "a frame number in a folder name was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("in the file name"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FramePattern, FindOnPath) {
   EXPECT_FALSE(find_on_path("sh").empty());
   EXPECT_TRUE(find_on_path("octocloud-no-such-program-xyz").empty());
+}
+
+TEST(TemporaryFolder, IsNewAndGoesWithWhatItHolds) {
+  std::string path;
+  {
+    const TemporaryFolder a("oc-tt"), b("oc-tt");
+    path = a.path();
+    EXPECT_NE(a.path(), b.path());
+    EXPECT_TRUE(std::filesystem::is_directory(path));
+    EXPECT_TRUE(std::filesystem::is_empty(path));
+    std::filesystem::create_directories(path + "/sub");
+    std::ofstream(path + "/sub/000000.png") << "x";
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 }  // namespace
