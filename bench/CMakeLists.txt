@@ -26,3 +26,11 @@ if(OC_NANOVDB_INCLUDE)
 else()
   message(STATUS "octocloud: nanovdb/NanoVDB.h not found (apt-get install libnanovdb-dev), no oc_trav_bench")
 endif()
+
+# The wireframe overlay's frame time on the machine's GL (needs the viewer and a display: run
+# under xvfb-run on a machine without one).
+if(TARGET oc_viewer)
+  add_executable(oc_wireframe_bench viewer/wireframe_bench.cpp)
+  target_link_libraries(oc_wireframe_bench PRIVATE oc_viewer)
+  target_compile_definitions(oc_wireframe_bench PRIVATE OC_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+endif()

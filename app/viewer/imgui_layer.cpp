@@ -39,6 +39,9 @@ void ImGuiLayer::apply_scale(float scale) {
   style.WindowRounding = 4.0f;
   style.Colors[ImGuiCol_WindowBg].w = 0.88f;
   style.ScaleAllSizes(scale);
+  // The docked parts (app/viewer/panel.cpp) are sized by the layout exactly: the status line and
+  // the splitter are thinner than ImGui's default minimum of 32, which would cover the image.
+  style.WindowMinSize = ImVec2(1.0f, 1.0f);
   ImGuiIO& io = ImGui::GetIO();
   io.Fonts->Clear();
   ImFontConfig font;

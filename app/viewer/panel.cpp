@@ -7,6 +7,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <vector>
+
+#include "app/viewer_core/colormap.h"
+#include "app/viewer_core/status_line.h"
 
 namespace oc {
 
@@ -32,7 +36,7 @@ void wrapped_colored(const ImVec4& color, const std::string& text) {
 }
 
 const ImVec4 kRed(1.0f, 0.45f, 0.4f, 1.0f), kGrey(0.7f, 0.7f, 0.7f, 1.0f),
-    kGreen(0.5f, 0.9f, 0.5f, 1.0f);
+    kGreen(0.5f, 0.9f, 0.5f, 1.0f), kYellow(1.0f, 0.85f, 0.35f, 1.0f);
 
 void octree_section(ViewSettings& s, const PanelInfo& info, PanelActions& a) {
   if (!ImGui::CollapsingHeader("Octree", ImGuiTreeNodeFlags_DefaultOpen)) return;
@@ -113,8 +117,16 @@ void cloud_section(ViewSettings& s) {
                      ImGuiSliderFlags_AlwaysClamp);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("transmittance threshold (0 = off)");
   int est = s.scene.estimator == LightEstimator::LightCache ? 1 : 0;
-  if (ImGui::Combo("lighting", &est, "shadow rays\0light cache\0"))
+  if (ImGui::Combo("lighting (L)", &est, "shadow rays\0light cache\0"))
     s.scene.estimator = est == 1 ? LightEstimator::LightCache : LightEstimator::ShadowRays;
+  if (cache_looks_blotchy(s.scene)) {
+    // The cache stores one estimate per leaf: at high alpha neighbouring leaves differ sharply
+    // (black and white blotches); shadow rays integrate per sample and stay smooth.
+    wrapped_colored(kYellow,
+                    "At this alpha the light cache looks blotchy (one estimate per leaf); the "
+                    "shadow-ray estimator is the smooth one.");
+    if (ImGui::Button("Use shadow rays (L)")) s.scene.estimator = LightEstimator::ShadowRays;
+  }
 }
 
 void light_section(ViewSettings& s) {
@@ -135,12 +147,26 @@ void render_section(ViewSettings& s, const PanelInfo& info) {
   if (ImGui::Button(s.paused ? "Resume (Space)" : "Pause (Space)")) s.paused = !s.paused;
   ImGui::SliderFloat("exposure", &s.exposure, 0.05f, 20.0f, "%.2f",
                      ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
-  if (info.pass_running) ImGui::TextColored(kGrey, "rendering a pass...");
-  if (info.render_width != info.fb_width || info.render_height != info.fb_height)
+  // What the image shows: the path-traced image or an AOV of the primary ray (colour map).
+  const std::vector<Aov> views = viewable_aovs(s.scene);
+  int at = 0;
+  for (size_t i = 0; i < views.size(); ++i)
+    if (views[i] == s.aov) at = int(i);
+  if (ImGui::BeginCombo("show (V)", enum_name(kAovNames, views[size_t(at)]))) {
+    for (size_t i = 0; i < views.size(); ++i)
+      if (ImGui::Selectable(enum_name(kAovNames, views[i]), int(i) == at)) s.aov = views[i];
+    ImGui::EndCombo();
+  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "count: leaves along the primary ray; transmittance: what passes the cloud; optical "
+        "depth (physical medium): sigma_t times the length inside the leaves. Viridis colour "
+        "map, the range in the status line's legend.");
+  if (info.render_width != info.image_width || info.render_height != info.image_height)
     ImGui::TextColored(kGrey, "moving: %dx%d of %dx%d", info.render_width, info.render_height,
-                       info.fb_width, info.fb_height);
+                       info.image_width, info.image_height);
   else
-    ImGui::Text("%dx%d pixels", info.fb_width, info.fb_height);
+    ImGui::Text("%dx%d pixels", info.image_width, info.image_height);
   if (s.scene.estimator == LightEstimator::LightCache && info.light_cache_seconds > 0)
     ImGui::Text("light cache built in %.3f s", info.light_cache_seconds);
 }
@@ -148,13 +174,23 @@ void render_section(ViewSettings& s, const PanelInfo& info) {
 void overlay_section(ViewSettings& s, const PanelInfo& info) {
   if (!ImGui::CollapsingHeader("Wireframe", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::Checkbox("octree boxes (W)", &s.wireframe);
-  int levels = s.wire.all_levels ? 1 : 0;
-  if (ImGui::Combo("levels", &levels, "leaves only\0all levels\0")) s.wire.all_levels = levels == 1;
+  int levels = int(s.wire.levels);
+  if (ImGui::Combo("levels", &levels, "readable (auto)\0leaves only\0all levels\0"))
+    s.wire.levels = WireLevels(levels);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("readable: the finest level whose boxes are at least %.0f pixels wide",
+                      kReadableBoxPixels);
+  ImGui::Checkbox("fade with depth", &s.wire.depth_fade);
   ImGui::ColorEdit3("colour", s.wire.color, ImGuiColorEditFlags_NoInputs);
   ImGui::SameLine();
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
   ImGui::SliderFloat("opacity", &s.wire.opacity, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
-  if (s.wireframe) ImGui::Text("%zu boxes", info.wire_boxes);
+  if (s.wireframe) {
+    if (info.wire_level >= 0)
+      ImGui::Text("%zu boxes, level %d of %u", info.wire_boxes, info.wire_level, info.tree.depth);
+    else
+      ImGui::Text("%zu boxes, every level", info.wire_boxes);
+  }
   if (!info.wire_note.empty()) wrapped_colored(kGrey, info.wire_note);
 }
 
@@ -172,25 +208,82 @@ void camera_section(ViewSettings& s, PanelActions& a) {
 
 }  // namespace
 
-PanelActions draw_panel(ViewSettings& s, const PanelInfo& info) {
+namespace {
+
+ImVec2 to_imgui(double x, double y, double fb_scale) {
+  return ImVec2(float(x / fb_scale), float(y / fb_scale));
+}
+
+void place_next_window(const PixelRect& r, double fb_scale) {
+  ImGui::SetNextWindowPos(to_imgui(r.x, r.y, fb_scale), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(to_imgui(r.w, r.h, fb_scale), ImGuiCond_Always);
+}
+
+constexpr ImGuiWindowFlags kDocked = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                     ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar |
+                                     ImGuiWindowFlags_NoSavedSettings |
+                                     ImGuiWindowFlags_NoBringToFrontOnFocus;
+
+void backend_section(const PanelInfo& info) {
+  if (!ImGui::CollapsingHeader("Backend and GL")) return;  // closed at start
+  ImGui::Text("%s on %s", info.backend.c_str(), info.device.c_str());
+  wrapped_colored(kGrey, "display: " + info.display_path);
+  wrapped_colored(kGrey, "GL: " + info.gl_renderer);
+  ImGui::Text("frame %.1f ms, render pass %.0f ms", info.ms_per_frame, info.pass_ms);
+  ImGui::Text("window %dx%d, image %dx%d", info.fb_width, info.fb_height, info.image_width,
+              info.image_height);
+  if (!info.renderer_note.empty()) wrapped_colored(kGrey, info.renderer_note);
+}
+
+// The splitter between panel and image: drag it for the panel's width (double-click: default).
+void splitter(ViewSettings& s, const PanelFrame& f) {
+  if (f.layout.splitter.empty()) return;
+  place_next_window(f.layout.splitter, f.fb_scale);
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowBorderSize, 0.0f);
+  ImGui::SetNextWindowBgAlpha(1.0f);
+  if (ImGui::Begin("##splitter", nullptr, kDocked | ImGuiWindowFlags_NoScrollbar)) {
+    const ImVec2 size = ImGui::GetContentRegionAvail();
+    ImGui::InvisibleButton("##drag", ImVec2(std::max(1.0f, size.x), std::max(1.0f, size.y)));
+    const bool active = ImGui::IsItemActive();
+    if (ImGui::IsItemHovered() || active) ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeEW);
+    if (active && ImGui::GetIO().MouseDelta.x != 0.0f)
+      s.layout.panel_width = dragged_panel_width(f.layout, f.fb_width, f.unit,
+                                                 double(ImGui::GetIO().MouseDelta.x) * f.fb_scale);
+    if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left))
+      s.layout.panel_width = LayoutChoice{}.panel_width;
+    const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+    ImGui::GetWindowDrawList()->AddRectFilled(
+        lo, hi, ImGui::GetColorU32(active ? ImGuiCol_SeparatorActive : ImGuiCol_Separator));
+  }
+  ImGui::End();
+  ImGui::PopStyleVar(2);
+}
+
+}  // namespace
+
+PanelActions draw_panel(ViewSettings& s, const PanelInfo& info, const PanelFrame& f) {
   PanelActions a;
-  const ImGuiViewport* vp = ImGui::GetMainViewport();
-  const float pad = ImGui::GetStyle().WindowPadding.x;
-  // Never taller than the window (tiny windows included: the limits stay positive).
-  const float max_h = std::max(4.0f * ImGui::GetFontSize(), vp->WorkSize.y - 2.0f * pad);
-  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + pad, vp->WorkPos.y + pad), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(ImGui::GetFontSize() * 22.0f, max_h), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(std::max(max_h, vp->WorkSize.x), max_h));
-  if (ImGui::Begin("octocloud")) {
+  if (f.layout.panel.empty()) return a;  // UI hidden (Tab), or a window too small for it
+  place_next_window(f.layout.panel, f.fb_scale);
+  ImGui::SetNextWindowBgAlpha(1.0f);
+  if (s.layout.collapsed) {
+    // The thin strip: one button to open the panel again.
+    if (ImGui::Begin("##strip", nullptr, kDocked | ImGuiWindowFlags_NoScrollbar)) {
+      if (ImGui::ArrowButton("##expand", ImGuiDir_Right)) s.layout.collapsed = false;
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("show the panel (Tab: all UI)");
+    }
+    ImGui::End();
+    return a;
+  }
+  if (ImGui::Begin("octocloud", nullptr, kDocked)) {
+    // Widgets take the width left of their labels (the longest, "volume bounces", fits).
+    ImGui::PushItemWidth(-9.0f * ImGui::GetFontSize());
+    if (ImGui::ArrowButton("##collapse", ImGuiDir_Left)) s.layout.collapsed = true;
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("collapse the panel to a strip");
+    ImGui::SameLine();
+    ImGui::TextColored(kGreen, "H: help   Tab: hide UI");
     ImGui::TextWrapped("%s", info.model.c_str());
-    ImGui::Text("%u / %u spp%s, %.2f M samples/s", info.spp_done, s.target_spp,
-                s.paused ? " (paused)" : (info.spp_done >= s.target_spp ? " (done)" : ""),
-                info.samples_per_second * 1e-6);
-    ImGui::Text("frame %.1f ms, render pass %.0f ms", info.ms_per_frame, info.pass_ms);
-    ImGui::Text("%s on %s", info.backend.c_str(), info.device.c_str());
-    wrapped_colored(kGrey, "display: " + info.display_path);
-    wrapped_colored(kGrey, "GL: " + info.gl_renderer);
-    if (!info.renderer_note.empty()) wrapped_colored(kGrey, info.renderer_note);
     if (!info.error.empty()) {
       wrapped_colored(kRed, info.error);
       if (ImGui::SmallButton("dismiss")) a.dismiss_error = true;
@@ -209,10 +302,49 @@ PanelActions draw_panel(ViewSettings& s, const PanelInfo& info) {
       if (!info.screenshot_message.empty())
         ImGui::TextWrapped("%s", info.screenshot_message.c_str());
     }
-    ImGui::TextColored(kGreen, "H: help");
+    backend_section(info);
+    ImGui::PopItemWidth();
   }
   ImGui::End();
+  splitter(s, f);
   return a;
+}
+
+void draw_status_bar(const ViewSettings& s, const PanelInfo& info, const PanelFrame& f) {
+  if (f.layout.status.empty()) return;
+  place_next_window(f.layout.status, f.fb_scale);
+  ImGui::SetNextWindowBgAlpha(1.0f);
+  const float font = ImGui::GetFontSize();
+  ImGui::PushStyleVar(
+      ImGuiStyleVar_WindowPadding,
+      ImVec2(0.4f * font, std::max(0.0f, 0.5f * (float(f.layout.status.h / f.fb_scale) - font))));
+  if (ImGui::Begin("##status", nullptr,
+                   kDocked | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoInputs)) {
+    if (info.aov_shown) {
+      // The legend: the colour map from the range's low end (left) to its high end (right).
+      const float bar_w = 8.0f * font, bar_h = 0.8f * font;
+      const ImVec2 at = ImGui::GetCursorScreenPos();
+      const ImVec2 lo(at.x, at.y + 0.5f * (font - bar_h));
+      ImDrawList* dl = ImGui::GetWindowDrawList();
+      constexpr int kSegments = 32;
+      for (int k = 0; k < kSegments; ++k) {
+        const Rgb8 c0 = viridis(float(k) / kSegments), c1 = viridis(float(k + 1) / kSegments);
+        const ImU32 a0 = IM_COL32(c0.r, c0.g, c0.b, 255), a1 = IM_COL32(c1.r, c1.g, c1.b, 255);
+        dl->AddRectFilledMultiColor(ImVec2(lo.x + bar_w * k / kSegments, lo.y),
+                                    ImVec2(lo.x + bar_w * (k + 1) / kSegments, lo.y + bar_h), a0,
+                                    a1, a1, a0);
+      }
+      ImGui::Dummy(ImVec2(bar_w, font));
+      ImGui::SameLine();
+      ImGui::TextUnformatted(legend_label(s.aov, info.aov_range).c_str());
+      ImGui::SameLine();
+      ImGui::TextColored(kGrey, "|");
+      ImGui::SameLine();
+    }
+    ImGui::TextUnformatted(status_line(info, s).c_str());
+  }
+  ImGui::End();
+  ImGui::PopStyleVar();
 }
 
 void draw_help_overlay(bool& open) {
@@ -228,11 +360,16 @@ void draw_help_overlay(bool& open) {
         {"left drag", "orbit around the target"},
         {"right / middle drag, shift + left", "pan"},
         {"wheel", "dolly"},
-        {"F", "frame the model"},
+        {"F", "frame the model in the image"},
         {"R", "reset the camera to the start view"},
         {"W", "octree wireframe on / off"},
+        {"V", "show: beauty, count, transmittance, optical depth"},
+        {"L", "lighting: shadow rays / light cache"},
+        {"Tab", "hide / show all UI (the image fills the window)"},
         {"Space", "pause / resume"},
-        {"P, F12", "screenshot (PNG)"},
+        {"P, F12", "screenshot (PNG; the image, or with the panel when ticked)"},
+        {"Shift + P", "screenshot of the other kind (window / image)"},
+        {"drag the panel's edge", "panel width (double-click: default)"},
         {"H", "this help"},
         {"Esc", "quit"},
         {"drop a file", "load an OBJ or PLY model"},

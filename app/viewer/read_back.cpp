@@ -7,12 +7,12 @@
 
 namespace oc {
 
-std::vector<uint8_t> read_back_buffer(int width, int height) {
+std::vector<uint8_t> read_back_buffer(int x, int y, int width, int height) {
   OC_CHECK(width > 0 && height > 0);
   std::vector<uint8_t> rgba(size_t(width) * size_t(height) * 4);
   GL_CHECK(glBindBuffer(GL_PIXEL_PACK_BUFFER, 0));
   GL_CHECK(glPixelStorei(GL_PACK_ALIGNMENT, 4));
-  GL_CHECK(glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data()));
+  GL_CHECK(glReadPixels(x, y, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data()));
   // GL rows go bottom to top; PNG rows top to bottom.
   const size_t row = size_t(width) * 4;
   std::vector<uint8_t> tmp(row);

@@ -6,8 +6,8 @@
 
 namespace oc {
 
-// glReadPixels of the bound read framebuffer's (0, 0, width, height), flipped to rows top to
-// bottom. Call before swapping buffers.
-std::vector<uint8_t> read_back_buffer(int width, int height);
+// glReadPixels of the bound read framebuffer's rectangle (x, y, width, height) (GL's bottom-left
+// origin), flipped to rows top to bottom. Call before swapping buffers.
+std::vector<uint8_t> read_back_buffer(int x, int y, int width, int height);
 
 }  // namespace oc

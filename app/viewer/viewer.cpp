@@ -3,8 +3,10 @@
 
 #include <imgui.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "app/viewer/gl_check.h"
 #include "app/viewer/panel.h"
@@ -45,7 +47,23 @@ ViewerApp::ViewerApp(const RenderJob& job, const ViewFlags& flags, Window& windo
   settings_.resolution = job.build.resolution;
   settings_.fill = job.build.fill;
   settings_.screenshot_with_panel = flags.with_panel;
+  settings_.aov = job.frame.aov;
+  start_view_ = settings_.camera;
+  // Tests: every frame takes at least this long (a slow machine, for the lost-tap test).
+  if (const char* slow = std::getenv("OC_VIEWER_SLOW_FRAME_MS")) slow_frame_ms_ = std::atof(slow);
+  // --size is the image's size: the window adds the panel and the status line around it.
+  fb_scale_ = window.framebuffer_scale();
+  unit_ = double(imgui_.scale()) * fb_scale_;
+  int fw = 0, fh = 0;
+  framebuffer_for_image(job.frame.width, job.frame.height, unit_, settings_.layout, fw, fh);
+  window.resize_framebuffer(fw, fh);
   model_.load(job.model, settings_);
+}
+
+void ViewerApp::update_layout(int fw, int fh) {
+  fb_scale_ = window_.framebuffer_scale();
+  unit_ = double(imgui_.scale()) * fb_scale_;
+  layout_ = compute_layout(fw, fh, unit_, settings_.layout);
 }
 
 int ViewerApp::run() {
@@ -70,16 +88,23 @@ void ViewerApp::frame() {
   const Clock::time_point t0 = Clock::now();
   rendered_this_frame_ = false;
 
+  if (slow_frame_ms_ > 0.0)
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(slow_frame_ms_));
+
   ViewportInput input = window_.take_input();
   if (input.scale_changed) imgui_.set_scale(window_.content_scale());
   int fw = 0, fh = 0;
   window_.framebuffer_size(fw, fh);
+  update_layout(fw, fh);
   bool continuous = false;
   try {
-    handle_input(input, fw, fh, continuous);
+    handle_input(input, continuous);
   } catch (const std::exception& e) {
     error_ = e.what();
   }
+  update_layout(fw, fh);  // Tab may have hidden or shown the UI
+  follow_start_camera();
+  const PixelRect image = layout_.image;
 
   // A frame counts towards --frames once the start model is shown (or failed to load).
   const bool counts = !model_.start_pending();
@@ -88,7 +113,7 @@ void ViewerApp::frame() {
   if (last && !flags_.screenshot.empty())
     shot_ = ScreenshotRequest{true, flags_.with_panel, flags_.screenshot, true};
 
-  if (fw <= 0 || fh <= 0) {
+  if (image.empty()) {
     // Minimised: nothing to draw into; render nothing, keep the state, wait for a restore.
     if (last && shot_.on_exit) {
       std::cerr << "octocloud: " << shot_.path << ": not written (the window was minimised)\n";
@@ -100,16 +125,29 @@ void ViewerApp::frame() {
     return;
   }
 
+  // The overlay's boxes for this view: eye to the model's centre sets the readable level.
+  if (const WireframeBoxes* wire = model_.wire()) {
+    const Camera& c = render_.shown_camera(settings_.camera);
+    const Vec3d centre = (model_.bounds_lo() + model_.bounds_hi()) * 0.5;
+    wire_range_ = wire_range(*wire, settings_.wire, length(centre - Vec3d(c.eye)),
+                             double(c.fov_y_deg), image.h);
+  } else {
+    wire_range_ = WireRange{};
+  }
+
   imgui_.begin_frame();
-  const PanelActions actions = draw_panel(settings_, panel_info(fw, fh));
-  draw_help_overlay(settings_.show_help);
+  const PanelInfo info = panel_info(fw, fh);
+  const PanelFrame panel_frame{layout_, fb_scale_, unit_, fw};
+  const PanelActions actions = draw_panel(settings_, info, panel_frame);
+  draw_status_bar(settings_, info, panel_frame);
+  if (!settings_.layout.ui_hidden) draw_help_overlay(settings_.show_help);
   const bool ui_dragging = ImGui::IsAnyItemActive();
   imgui_.end_frame();
 
   try {
-    handle_actions(actions, fw, fh);
+    handle_actions(actions);
     poll_model();
-    rendered_this_frame_ = render_.update(settings_, fw, fh, continuous || ui_dragging);
+    rendered_this_frame_ = render_.update(settings_, image.w, image.h, continuous || ui_dragging);
     if (std::string e = render_.take_octree_error(); !e.empty()) error_ = e;  // rendering goes on
   } catch (const std::exception& e) {
     // Shown in the panel; pausing stops the same error from repeating every frame.
@@ -153,24 +191,39 @@ void ViewerApp::draw(int fw, int fh) {
   glViewport(0, 0, fw, fh);
   glClearColor(0.08f, 0.08f, 0.1f, 1.0f);
   GL_CHECK(glClear(GL_COLOR_BUFFER_BIT));
-  render_.draw_image(fw, fh);
-  // The overlay uses the camera the image was rendered with, at the full framebuffer size.
-  if (settings_.wireframe && model_.has_octree())
-    wireframe_.draw(render_.shown_camera(settings_.camera), fw, fh, settings_.wire);
-  if (shot_.pending && !shot_.with_panel) capture(shot_, fw, fh);
+  // The image's rectangle in GL's bottom-left coordinates; nothing is drawn over it but the
+  // wireframe.
+  const PixelRect& r = layout_.image;
+  const int gl_y = fh - r.y - r.h;
+  glViewport(r.x, gl_y, r.w, r.h);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(r.x, gl_y, r.w, r.h);
+  render_.draw_image(r.x, gl_y, r.w, r.h);
+  // The overlay uses the camera the image was rendered with, at the image's size.
+  if (settings_.wireframe && model_.has_octree()) {
+    const Camera& c = render_.shown_camera(settings_.camera);
+    const Vec3d centre = (model_.bounds_lo() + model_.bounds_hi()) * 0.5;
+    const double d = length(centre - Vec3d(c.eye));
+    const double radius = 0.5 * length(model_.bounds_hi() - model_.bounds_lo());
+    wireframe_.draw(c, r.w, r.h, settings_.wire, wire_range_, float(std::max(0.0, d - radius)),
+                    float(d + radius));
+  }
+  glDisable(GL_SCISSOR_TEST);
+  glViewport(0, 0, fw, fh);
+  if (shot_.pending && !shot_.with_panel) capture(shot_, r, fh);
   imgui_.draw();
-  if (shot_.pending && shot_.with_panel) capture(shot_, fw, fh);
+  if (shot_.pending && shot_.with_panel) capture(shot_, PixelRect{0, 0, fw, fh}, fh);
 }
 
-void ViewerApp::capture(const ScreenshotRequest& request, int fw, int fh) {
+void ViewerApp::capture(const ScreenshotRequest& request, const PixelRect& r, int fh) {
   shot_.pending = false;
   std::string path = request.path;
   try {
     if (path.empty())
       path = unique_screenshot_path(flags_.screenshot_dir,
                                     screenshot_file_name(std::time(nullptr), render_.shown_spp()));
-    const std::vector<uint8_t> rgba = read_back_buffer(fw, fh);
-    save_screenshot(path, rgba, fw, fh);
+    const std::vector<uint8_t> rgba = read_back_buffer(r.x, fh - r.y - r.h, r.w, r.h);
+    save_screenshot(path, rgba, r.w, r.h);
     screenshot_message_ = "saved " + path;
     std::cout << path << std::endl;
   } catch (const std::exception& e) {
@@ -184,11 +237,15 @@ void ViewerApp::capture(const ScreenshotRequest& request, int fw, int fh) {
 
 PanelInfo ViewerApp::panel_info(int fw, int fh) const {
   PanelInfo p;
-  render_.fill_panel(p, fw, fh);
+  render_.fill_panel(p, layout_.image.w, layout_.image.h);
   model_.fill_panel(p, settings_);
   p.rendering = rendered_this_frame_;
   p.fb_width = fw;
   p.fb_height = fh;
+  p.image_width = layout_.image.w;
+  p.image_height = layout_.image.h;
+  p.wire_boxes = wire_range_.count;
+  p.wire_level = wire_range_.level;
   p.ms_per_frame = frame_ms_;
   p.screenshot_message = screenshot_message_;
   p.error = error_;

@@ -36,15 +36,24 @@ class ViewerApp {
   };
 
   void frame();
+  // This frame's layout of the fb_width x fb_height framebuffer (layout_, unit_, fb_scale_).
+  void update_layout(int fb_width, int fb_height);
   // viewer_input.cpp
-  void handle_input(const ViewportInput& in, int fb_width, int fb_height, bool& continuous);
-  void handle_key(int key, int fb_width, int fb_height);
-  void handle_actions(const PanelActions& a, int fb_width, int fb_height);
-  void frame_model(int fb_width, int fb_height);
+  void handle_input(const ViewportInput& in, bool& continuous);
+  void handle_key(const KeyEvent& key);
+  void handle_actions(const PanelActions& a);
+  void frame_model();
+  // The start view for the image's aspect (the job's camera, backed off until the model fits:
+  // app/viewer_core/orbit_camera.h, back_off_to_fit); while the camera is still the start view,
+  // it follows the image's size and the model's bounds.
+  Camera start_camera() const;
+  void follow_start_camera();
+  double image_aspect() const;
   // viewer.cpp
   void poll_model();
   void draw(int fb_width, int fb_height);
-  void capture(const ScreenshotRequest& request, int fb_width, int fb_height);
+  // Reads the framebuffer's rectangle r (top-left origin) into the request's PNG.
+  void capture(const ScreenshotRequest& request, const PixelRect& r, int fb_height);
   PanelInfo panel_info(int fb_width, int fb_height) const;
 
   RenderJob job_;
@@ -56,7 +65,14 @@ class ViewerApp {
   ViewerModel model_;
   ViewSettings settings_;
 
-  double frame_ms_ = 0.0;  // work per frame (events waited for not counted), smoothed
+  ViewLayout layout_;      // this frame's panel, status and image rectangles
+  double unit_ = 1.0;      // framebuffer pixels per design pixel (content scale x fb_scale_)
+  double fb_scale_ = 1.0;  // framebuffer pixels per window unit
+  Camera start_view_;      // the start view last applied (follow_start_camera)
+  bool on_start_view_ = true;
+  WireRange wire_range_;        // the boxes the overlay draws this frame
+  double slow_frame_ms_ = 0.0;  // OC_VIEWER_SLOW_FRAME_MS: added to every frame (tests)
+  double frame_ms_ = 0.0;       // work per frame (events waited for not counted), smoothed
   bool rendered_this_frame_ = false;
   long long frames_counted_ = 0;
   long long rendering_frames_ = 0;  // frames that ran a render pass, and their work in ms

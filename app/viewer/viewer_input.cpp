@@ -11,8 +11,8 @@ namespace {
 constexpr double kOrbitRadiansPerUnit = 0.008;  // left drag: radians per window unit
 }  // namespace
 
-void ViewerApp::handle_input(const ViewportInput& in, int fw, int fh, bool& continuous) {
-  for (int key : in.keys) handle_key(key, fw, fh);
+void ViewerApp::handle_input(const ViewportInput& in, bool& continuous) {
+  for (const KeyEvent& key : in.keys) handle_key(key);
   if (in.orbit_dx != 0.0 || in.orbit_dy != 0.0) {
     // Drag right: the model turns right (the eye moves left); drag down: the eye rises.
     settings_.camera = orbit(settings_.camera, -in.orbit_dx * kOrbitRadiansPerUnit,
@@ -20,8 +20,9 @@ void ViewerApp::handle_input(const ViewportInput& in, int fw, int fh, bool& cont
     continuous = true;
   }
   if (in.pan_dx != 0.0 || in.pan_dy != 0.0) {
-    const double s = window_.framebuffer_scale();  // window units -> framebuffer pixels
-    settings_.camera = pan(settings_.camera, in.pan_dx * s, in.pan_dy * s, fh);
+    // window units -> framebuffer pixels of the image
+    settings_.camera =
+        pan(settings_.camera, in.pan_dx * fb_scale_, in.pan_dy * fb_scale_, layout_.image.h);
     continuous = true;
   }
   if (in.wheel != 0.0) {
@@ -31,15 +32,18 @@ void ViewerApp::handle_input(const ViewportInput& in, int fw, int fh, bool& cont
   if (!in.dropped.empty()) model_.load(in.dropped.back(), settings_);  // the last of several files
 }
 
-void ViewerApp::handle_key(int key, int fw, int fh) {
-  switch (key) {
+void ViewerApp::handle_key(const KeyEvent& k) {
+  switch (k.key) {
     case GLFW_KEY_ESCAPE:
       window_.request_close();
       break;
     case GLFW_KEY_P:
-    case GLFW_KEY_F12:
-      shot_ = ScreenshotRequest{true, settings_.screenshot_with_panel, "", false};
+    case GLFW_KEY_F12: {
+      // Shift: the other kind (the whole window instead of the image, or the other way).
+      const bool with_panel = settings_.screenshot_with_panel != ((k.mods & GLFW_MOD_SHIFT) != 0);
+      shot_ = ScreenshotRequest{true, with_panel, "", false};
       break;
+    }
     case GLFW_KEY_W:
       settings_.wireframe = !settings_.wireframe;
       break;
@@ -50,28 +54,61 @@ void ViewerApp::handle_key(int key, int fw, int fh) {
       settings_.show_help = !settings_.show_help;
       break;
     case GLFW_KEY_F:
-      frame_model(fw, fh);
+      frame_model();
       break;
     case GLFW_KEY_R:
-      settings_.camera = job_.camera;
+      settings_.camera = start_view_ = start_camera();
+      on_start_view_ = true;
+      break;
+    case GLFW_KEY_TAB:
+      settings_.layout.ui_hidden = !settings_.layout.ui_hidden;
+      break;
+    case GLFW_KEY_V:
+      settings_.aov = next_aov(settings_.scene, settings_.aov);
+      break;
+    case GLFW_KEY_L:
+      if (settings_.scene.model == CloudModel::Report)
+        settings_.scene.estimator = settings_.scene.estimator == LightEstimator::LightCache
+                                        ? LightEstimator::ShadowRays
+                                        : LightEstimator::LightCache;
       break;
     default:
       break;
   }
 }
 
-void ViewerApp::handle_actions(const PanelActions& a, int fw, int fh) {
+void ViewerApp::handle_actions(const PanelActions& a) {
   if (a.dismiss_error) error_.clear();
-  if (a.reset_camera) settings_.camera = job_.camera;
-  if (a.frame_model) frame_model(fw, fh);
+  if (a.reset_camera) {
+    settings_.camera = start_view_ = start_camera();
+    on_start_view_ = true;
+  }
+  if (a.frame_model) frame_model();
   if (a.screenshot) shot_ = ScreenshotRequest{true, settings_.screenshot_with_panel, "", false};
   if (a.rebuild) model_.rebuild(settings_);
 }
 
-void ViewerApp::frame_model(int fw, int fh) {
-  if (fw <= 0 || fh <= 0) return;
+double ViewerApp::image_aspect() const {
+  const PixelRect& r = layout_.image;
+  return r.empty() ? 1.0 : double(r.w) / double(r.h);
+}
+
+void ViewerApp::frame_model() {
+  if (layout_.image.empty()) return;
   settings_.camera =
-      frame_box(settings_.camera, model_.bounds_lo(), model_.bounds_hi(), double(fw) / double(fh));
+      frame_box(settings_.camera, model_.bounds_lo(), model_.bounds_hi(), image_aspect());
+}
+
+Camera ViewerApp::start_camera() const {
+  if (!model_.has_octree() || layout_.image.empty()) return job_.camera;
+  return back_off_to_fit(job_.camera, model_.bounds_lo(), model_.bounds_hi(), image_aspect());
+}
+
+void ViewerApp::follow_start_camera() {
+  // Any move (drag, wheel, F, the fov slider) leaves the start view; R returns to it.
+  if (on_start_view_ && !(settings_.camera == start_view_)) on_start_view_ = false;
+  if (!on_start_view_) return;
+  settings_.camera = start_view_ = start_camera();
 }
 
 }  // namespace oc

@@ -10,6 +10,7 @@
 
 #include "app/renderer_factory.h"
 #include "app/viewer/gl_check.h"
+#include "app/viewer_core/colormap.h"
 #include "base/check.h"
 
 namespace oc {
@@ -115,7 +116,13 @@ bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interactin
 void ViewerRender::refresh_image(float exposure) {
   // Tone map after new samples, or when only the exposure changed (no reset for that).
   if (!has_octree_ || samples_done_ == 0 || (!image_dirty_ && exposure == shown_exposure_)) return;
-  update_surface(exposure);
+  if (applied_.frame.aov != Aov::Beauty) {
+    colormap_into_surface();
+  } else {
+    update_surface(exposure);
+    shown_surface_ = surface_.get();
+    aov_shown_ = false;
+  }
   image_dirty_ = false;
   shown_exposure_ = exposure;
   shown_camera_ = applied_.camera;
@@ -127,7 +134,8 @@ void ViewerRender::apply_inputs(const ViewSettings& s, int fw, int fh) {
   RenderInputs want;
   want.scene = s.scene;
   want.camera = s.camera;
-  want.frame = frame_;  // seed, jitter, AOV from the command line
+  want.frame = frame_;  // seed and jitter from the command line
+  want.frame.aov = s.aov;
   // Coverage density waits for the octree built with coverage; until it lands the shown octree
   // renders with uniform density.
   if (needs_coverage(want.scene) && !tree_has_coverage_) want.scene.density = Density::Uniform;
@@ -220,15 +228,30 @@ void ViewerRender::update_surface(float exposure) {
     display_note_ = std::string("interop failed, using the host copy: ") + e.what();
     std::cerr << "octocloud: " << display_note_ << "\n";
     surface_.reset();
+    shown_surface_ = nullptr;
     surface_ = make_host_copy_surface();
     surface_is_interop_ = false;
     tonemap_into_surface(exposure);
   }
 }
 
-void ViewerRender::draw_image(int fw, int fh) {
-  if (image_ready_)
-    image_pass_.draw(surface_->texture(), surface_->width(), surface_->height(), fw, fh);
+void ViewerRender::colormap_into_surface() {
+  if (!aov_surface_) aov_surface_ = make_host_copy_surface();
+  const int w = applied_.frame.width, h = applied_.frame.height;
+  renderer_->film().read_mean(aov_means_);
+  aov_range_ = aov_value_range(applied_.frame.aov, aov_means_);
+  aov_surface_->resize(w, h);
+  const DisplaySurface::Pixels px = aov_surface_->map();
+  colormap_image(aov_means_, w, h, aov_range_, /*flip_y=*/true, px.rgba);
+  aov_surface_->unmap(/*upload=*/true);
+  shown_surface_ = aov_surface_.get();
+  aov_shown_ = true;
+}
+
+void ViewerRender::draw_image(int x, int y, int w, int h) {
+  if (image_ready_ && shown_surface_)
+    image_pass_.draw(shown_surface_->texture(), shown_surface_->width(), shown_surface_->height(),
+                     x, y, w, h);
 }
 
 void ViewerRender::fill_panel(PanelInfo& p, int fw, int fh) const {
@@ -247,6 +270,8 @@ void ViewerRender::fill_panel(PanelInfo& p, int fw, int fh) const {
   p.pass_running = pass_.valid();
   p.samples_per_second = scheduler_.samples_per_second();
   p.light_cache_seconds = light_cache_seconds_;
+  p.aov_range = aov_range_;
+  p.aov_shown = aov_shown_ && image_ready_;
 }
 
 }  // namespace oc

@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "app/render_job.h"
 #include "app/viewer/display_surface.h"
@@ -39,8 +40,9 @@ class ViewerRender final : public OctreeSink {
   // are wanted. interacting: continuous input (a drag) this frame, for the reduced preview.
   // Returns true when a pass was started. Throws (a failed pass, a surface failure).
   bool update(const ViewSettings& settings, int fb_width, int fb_height, bool interacting);
-  // Draws the shown image over the viewport (nothing before the first one).
-  void draw_image(int fb_width, int fb_height);
+  // Draws the shown image over the current GL viewport, whose bottom-left corner is (x, y) and
+  // size width x height framebuffer pixels (nothing before the first image).
+  void draw_image(int x, int y, int width, int height);
   // The camera of the shown image, for the wireframe overlay; `fallback` before the first image.
   const Camera& shown_camera(const Camera& fallback) const {
     return image_ready_ ? shown_camera_ : fallback;
@@ -70,6 +72,9 @@ class ViewerRender final : public OctreeSink {
   void finish_pass();
   // Tone-maps into the surface when samples were added or the exposure changed.
   void refresh_image(float exposure);
+  // An AOV frame: the film's means through the colour map (app/viewer_core/colormap.h) into the
+  // host-copy surface kept for AOVs (both backends: the means are read into host memory).
+  void colormap_into_surface();
   void tonemap_into_surface(float exposure);
   void update_surface(float exposure);  // tonemap_into_surface, falling back to the host copy
 
@@ -80,6 +85,11 @@ class ViewerRender final : public OctreeSink {
   std::string device_name_;
   std::string gl_renderer_;
   std::unique_ptr<DisplaySurface> surface_;
+  std::unique_ptr<DisplaySurface> aov_surface_;  // host copy, made at the first AOV image
+  DisplaySurface* shown_surface_ = nullptr;      // the one holding the shown image
+  std::vector<float> aov_means_;                 // host scratch of colormap_into_surface
+  ValueRange aov_range_;                         // of the shown AOV image
+  bool aov_shown_ = false;
   bool surface_is_interop_ = false;
   std::string display_note_;
   ImagePass image_pass_;

@@ -115,9 +115,24 @@ void Window::set_title(const std::string& title) {
   glfwSetWindowTitle(window_, title.c_str());
 }
 
+void Window::resize_framebuffer(int width, int height) {
+  int fw = 0, fh = 0;
+  glfwGetFramebufferSize(window_, &fw, &fh);
+  if (fw == width && fh == height) return;
+  const double s = framebuffer_scale();
+  glfwSetWindowSize(window_, std::max(1, int(width / s + 0.5)), std::max(1, int(height / s + 0.5)));
+  const double t0 = glfwGetTime();
+  while (glfwGetTime() - t0 < 1.0) {
+    glfwWaitEventsTimeout(0.02);
+    glfwGetFramebufferSize(window_, &fw, &fh);
+    if (fw == width && fh == height) break;
+  }
+}
+
 ViewportInput Window::take_input() {
   ViewportInput out = std::move(input_);
   input_ = ViewportInput{};
+  out.keys = keys_.take();
   return out;
 }
 
@@ -165,11 +180,15 @@ void Window::on_scroll(GLFWwindow* w, double dx, double dy) {
 }
 
 void Window::on_key(GLFWwindow* w, int key, int scancode, int action, int mods) {
+  bool text_input = false;
   if (imgui_ready()) {
     ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
-    if (ImGui::GetIO().WantCaptureKeyboard) return;
+    text_input = ImGui::GetIO().WantTextInput;  // a text field has the keyboard
   }
-  if (action == GLFW_PRESS) self(w)->input_.keys.push_back(key);
+  const KeyAction a = action == GLFW_PRESS    ? KeyAction::Press
+                      : action == GLFW_REPEAT ? KeyAction::Repeat
+                                              : KeyAction::Release;
+  self(w)->keys_.push(key, a, mods, text_input);
 }
 
 void Window::on_char(GLFWwindow* w, unsigned int c) {

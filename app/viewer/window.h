@@ -1,12 +1,16 @@
 // The GLFW window with an OpenGL 3.3 core context (loader: glad, generated at build time), and the
 // input the viewer's camera and keys read. Callbacks forward to Dear ImGui's GLFW backend first;
-// the viewer only sees mouse and keys that ImGui did not want (io.WantCaptureMouse /
-// WantCaptureKeyboard). Coordinates: window (screen) units, origin top-left, y down; the
-// framebuffer can be larger (high-DPI), see framebuffer_scale().
+// the viewer only sees mouse drags that start outside ImGui's windows (io.WantCaptureMouse) and
+// keys pressed while no text field has the keyboard (io.WantTextInput), queued as they arrive
+// (app/viewer_core/key_queue.h) so that no tap is lost in a slow frame. Coordinates: window
+// (screen) units, origin top-left, y down; the framebuffer can be larger (high-DPI), see
+// framebuffer_scale().
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "app/viewer_core/key_queue.h"
 
 struct GLFWwindow;
 
@@ -17,7 +21,7 @@ struct ViewportInput {
   double orbit_dx = 0, orbit_dy = 0;  // left drag, window units
   double pan_dx = 0, pan_dy = 0;      // right or middle drag (or shift + left), window units
   double wheel = 0;                   // wheel steps, positive = away from the user
-  std::vector<int> keys;              // GLFW key codes pressed (not while ImGui has the keyboard)
+  std::vector<KeyEvent> keys;         // presses since the last take (not typed into a text field)
   std::vector<std::string> dropped;   // files dropped on the window
   bool scale_changed = false;         // the content scale (DPI) changed
 };
@@ -41,6 +45,9 @@ class Window {
   void process_events(double timeout_s);
   void swap_buffers();
   void set_title(const std::string& title);
+  // Resizes the window so that its framebuffer is width x height pixels and waits (up to 1 s)
+  // until the system reports that size.
+  void resize_framebuffer(int width, int height);
   ViewportInput take_input();
 
  private:
@@ -57,6 +64,7 @@ class Window {
 
   GLFWwindow* window_ = nullptr;
   ViewportInput input_;
+  KeyQueue keys_;
   int drag_button_ = -1;  // GLFW button that started a viewport drag, -1 when none
   bool drag_pans_ = false;
   double last_x_ = 0, last_y_ = 0;

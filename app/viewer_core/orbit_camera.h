@@ -102,4 +102,47 @@ inline Camera frame_box(const Camera& c, const Vec3d& lo, const Vec3d& hi, doubl
   return out;
 }
 
+// Whether every corner of the box [lo, hi] (world units) projects inside the image (aspect =
+// width / height) with at most `fill` of the half-width and half-height used (1 = up to the edge),
+// in front of the eye.
+inline bool box_in_view(const Camera& c, const Vec3d& lo, const Vec3d& hi, double aspect,
+                        double fill = 1.0) {
+  const CameraBasis b = camera_basis(c);
+  const double ty = std::tan(double(c.fov_y_deg) * M_PI / 360.0) * fill;
+  const double tx = ty * aspect;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3d p((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
+    const Vec3d v = p - Vec3d(c.eye);
+    const double z = dot(v, b.forward);
+    if (!(z > 0.0)) return false;
+    if (std::abs(dot(v, b.right)) > tx * z || std::abs(dot(v, b.up)) > ty * z) return false;
+  }
+  return true;
+}
+
+// The start view for an image of this aspect: the camera unchanged (bit for bit) when the box
+// [lo, hi] already shows whole; else the eye backs away from the target along the view, to the
+// nearest distance at which every corner fits within 95% of the half-width and half-height (a
+// narrow image, the panel's side of a small window, gets the whole model, not a crop of it).
+inline Camera back_off_to_fit(const Camera& c, const Vec3d& lo, const Vec3d& hi, double aspect) {
+  if (!(aspect > 0.0) || box_in_view(c, lo, hi, aspect)) return c;
+  const CameraBasis b = camera_basis(c);
+  const double ty = std::tan(double(c.fov_y_deg) * M_PI / 360.0) * 0.95;
+  const double tx = ty * aspect;
+  // A corner p with offsets x, y (right, up) and z (forward) from the target, seen from the eye
+  // at target - forward * d, is inside when |x| <= tx (d + z) and |y| <= ty (d + z).
+  double d = b.distance;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3d p((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
+    const Vec3d v = p - Vec3d(c.target);
+    const double z = dot(v, b.forward);
+    d = std::max(d, std::abs(dot(v, b.right)) / tx - z);
+    d = std::max(d, std::abs(dot(v, b.up)) / ty - z);
+  }
+  d = std::clamp(d, kMinDistance, kMaxDistance);
+  Camera out = c;
+  out.eye = Vec3(Vec3d(c.target) - b.forward * d);
+  return out;
+}
+
 }  // namespace oc

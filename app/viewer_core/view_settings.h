@@ -5,7 +5,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
+#include "app/viewer_core/colormap.h"
+#include "app/viewer_core/panel_layout.h"
 #include "app/viewer_core/wireframe_boxes.h"
 #include "octree/octree.h"
 #include "render/camera.h"
@@ -26,6 +29,8 @@ struct ViewSettings {
   WireframeStyle wire;
   bool screenshot_with_panel = false;
   bool show_help = false;
+  Aov aov = Aov::Beauty;  // what the image shows: the path-traced image, or an AOV (colour map)
+  LayoutChoice layout;    // panel width, collapsed, UI hidden
 };
 
 struct OctreeInfo {
@@ -46,9 +51,10 @@ struct PanelInfo {
   bool rendering = false;                   // a pass ran this frame
   int render_width = 0, render_height = 0;  // the renderer's frame (smaller while moving)
   int fb_width = 0, fb_height = 0;
-  double ms_per_frame = 0;    // UI frame, work only (waiting for events not counted)
-  double pass_ms = 0;         // the last render pass
-  bool pass_running = false;  // a pass is in flight on the worker
+  int image_width = 0, image_height = 0;  // the image's part of the window (full-size render)
+  double ms_per_frame = 0;                // UI frame, work only (waiting for events not counted)
+  double pass_ms = 0;                     // the last render pass
+  bool pass_running = false;              // a pass is in flight on the worker
   double samples_per_second = 0, light_cache_seconds = 0;
   OctreeInfo tree;
   bool building = false;
@@ -57,8 +63,14 @@ struct PanelInfo {
   std::string build_error;         // the last refused or failed build / load
   double finest_resolution = 1.0;  // finest that fits the budget for the chosen fill
   double max_octree_mb = 0;
-  size_t wire_boxes = 0;
+  size_t wire_boxes = 0;  // boxes the overlay draws in this view
+  int wire_level = -1;    // their level (0 = root), -1 for every level
   std::string wire_note;
+  // What a background worker reports beyond the octree build (the light cache, say): one short
+  // phrase with its progress, empty when idle. Shown in the status line.
+  std::string background_status;
+  ValueRange aov_range;  // the value range of the AOV image shown (the legend)
+  bool aov_shown = false;
   std::string screenshot_message;  // path written, or why not
   std::string error;               // last exception caught at the frame boundary
 };
@@ -70,5 +82,28 @@ struct PanelActions {
   bool frame_model = false;
   bool dismiss_error = false;
 };
+
+// The views the image can show for this scene: optical depth only with the physical medium.
+inline std::vector<Aov> viewable_aovs(const Scene& scene) {
+  std::vector<Aov> v{Aov::Beauty, Aov::Count, Aov::Transmittance};
+  if (scene.model == CloudModel::Physical) v.push_back(Aov::OpticalDepth);
+  return v;
+}
+// The view after `current` in viewable_aovs (the V key), back to beauty after the last; a view
+// the scene cannot show (optical depth after a switch to the report model) goes to beauty.
+inline Aov next_aov(const Scene& scene, Aov current) {
+  const std::vector<Aov> v = viewable_aovs(scene);
+  for (size_t i = 0; i < v.size(); ++i)
+    if (v[i] == current) return v[(i + 1) % v.size()];
+  return Aov::Beauty;
+}
+
+// Alpha from which the light cache's one estimate per leaf shows as black and white blotches on
+// the report's model (issue 11, item 7), where the panel points to the shadow-ray estimator.
+constexpr float kBlotchyCacheAlpha = 0.5f;
+inline bool cache_looks_blotchy(const Scene& scene) {
+  return scene.model == CloudModel::Report && scene.estimator == LightEstimator::LightCache &&
+         scene.alpha >= kBlotchyCacheAlpha;
+}
 
 }  // namespace oc

@@ -103,10 +103,7 @@ void ViewerModel::fill_panel(PanelInfo& p, const ViewSettings& settings) const {
   p.build_error = build_error_;
   p.finest_resolution = settings.fill == Fill::Solid ? finest_solid_ : finest_shell_;
   p.max_octree_mb = max_octree_mb_;
-  if (wire_) {
-    p.wire_boxes = settings.wire.all_levels ? wire_->boxes.size() : wire_->leaf_boxes;
-    p.wire_note = wire_->note;
-  }
+  if (wire_) p.wire_note = wire_->note;  // the boxes drawn: the viewer, which knows the view
 }
 
 }  // namespace oc

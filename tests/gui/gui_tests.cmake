@@ -3,7 +3,8 @@
 #                built and run also where the viewer is not)
 #  gui.viewer.*  the real window under Xvfb (Mesa llvmpipe), driven by xdotool as a person would:
 #                needs xvfb-run, xdotool and python3 (the PNG checks, tests/gui/png_tool.py)
-add_executable(oc_viewer_tests ${CMAKE_CURRENT_LIST_DIR}/viewer_logic_test.cpp)
+add_executable(oc_viewer_tests ${CMAKE_CURRENT_LIST_DIR}/viewer_logic_test.cpp
+                               ${CMAKE_CURRENT_LIST_DIR}/viewer_layout_test.cpp)
 target_link_libraries(oc_viewer_tests PRIVATE oc_viewer_core GTest::gtest GTest::gtest_main)
 if(OC_SANITIZE MATCHES "thread")
   target_sources(oc_viewer_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../sanitizers/tbb_serial_for_tsan.cpp)
@@ -22,7 +23,7 @@ if(NOT OC_XVFB_RUN OR NOT OC_XDOTOOL OR NOT Python3_Interpreter_FOUND)
                  "python3: ${Python3_EXECUTABLE})")
   return()
 endif()
-foreach(part frames interactive errors)
+foreach(part frames interactive layout taps errors)
   add_test(NAME gui.viewer.${part}
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/viewer_test.sh ${part} $<TARGET_FILE:octocloud>
                    ${Python3_EXECUTABLE})

@@ -8,6 +8,21 @@ GUI test. Each check prints what it measured and exits 1 when it fails.
   png_tool.py same A B MAX_DIFF        no channel differs by more than MAX_DIFF
   png_tool.py overlay OFF ON           ON = OFF plus lines: some pixels changed, all of them well
                                        inside the image (the boxes sit on the model, not the border)
+  png_tool.py dims FILE                prints "W H"
+  png_tool.py uncovered WINDOW IMAGE MAX_DIFF
+                                       IMAGE (the viewer's image-only screenshot) sits uncovered in
+                                       WINDOW's bottom-right corner (no channel off by > MAX_DIFF);
+                                       prints "left L top T" (the panel's and the status's size)
+  png_tool.py model_inside IMAGE MIN_FRAC
+                                       a viridis AOV image: the model (pixels unlike viridis(0), the
+                                       colour of no leaf) covers MIN_FRAC of it and stays 2 pixels
+                                       clear of every border (the whole model is in view)
+  png_tool.py legend WINDOW TOP        rows above TOP hold the legend: a horizontal run of at least
+                                       40 pixels through the viridis colours from the low end to
+                                       the high end, left to right
+  png_tool.py colormap VIEW PFM [HI]   VIEW (the viewer's AOV screenshot) is viridis(value / HI)
+                                       of the CLI's PFM output of the same AOV (HI: the largest
+                                       value when not given): every pixel within 2 levels
 """
 import struct
 import sys
@@ -59,6 +74,52 @@ def read_png(path):
     return width, height, pixels
 
 
+# viridis at t = 0, 1/8, ..., 1 (sRGB), the published table's colours the viewer interpolates.
+VIRIDIS = [(68, 1, 84), (71, 45, 123), (59, 82, 139), (44, 114, 142), (33, 145, 140),
+           (40, 174, 128), (94, 201, 98), (173, 220, 48), (253, 231, 37)]
+
+
+def viridis(t):
+    t = min(1.0, max(0.0, t))
+    x = t * 8.0
+    i = min(7, int(x))
+    f = x - i
+    a, b = VIRIDIS[i], VIRIDIS[i + 1]
+    return tuple(a[c] + (b[c] - a[c]) * f for c in range(3))
+
+
+VIRIDIS_FINE = [(k / 256.0, viridis(k / 256.0)) for k in range(257)]
+
+
+def viridis_t(rgb, tol):
+    """The t whose colour is within tol (every channel) of rgb, or None."""
+    best, best_d = None, tol + 1
+    for t, c in VIRIDIS_FINE:
+        d = max(abs(c[k] - rgb[k]) for k in range(3))
+        if d < best_d:
+            best, best_d = t, d
+    return best
+
+
+def read_pfm(path):
+    data = open(path, 'rb').read()
+    parts, pos = [], 0
+    while len(parts) < 4:  # magic, width, height, scale, separated by whitespace
+        while data[pos:pos + 1].isspace():
+            pos += 1
+        start = pos
+        while not data[pos:pos + 1].isspace():
+            pos += 1
+        parts.append(data[start:pos].decode())
+    pos += 1
+    magic, w, h, scale = parts[0], int(parts[1]), int(parts[2]), float(parts[3])
+    ch = 3 if magic == 'PF' else 1
+    fmt = ('<' if scale < 0 else '>') + 'f' * (w * h * ch)
+    vals = struct.unpack(fmt, data[pos:pos + 4 * w * h * ch])
+    # PFM rows go bottom to top; return rows top to bottom of the first channel
+    return w, h, [[vals[((h - 1 - y) * w + x) * ch] for x in range(w)] for y in range(h)]
+
+
 def fail(msg):
     print('FAIL:', msg)
     sys.exit(1)
@@ -108,6 +169,84 @@ def main():
             mx, my = wa // 20, ha // 20
             if box[0] < mx or box[1] < my or box[2] >= wa - mx or box[3] >= ha - my:
                 fail('the overlay changed pixels at the image border, away from the model')
+    elif cmd == 'dims':
+        w, h, _ = read_png(args[0])
+        print(w, h)
+    elif cmd == 'uncovered':
+        ww, wh, win = read_png(args[0])
+        iw, ih, img = read_png(args[1])
+        left, top = ww - iw, wh - ih
+        if left < 0 or top < 0:
+            fail(f'the image {iw}x{ih} is larger than the window {ww}x{wh}')
+        worst = 0
+        for y in range(ih):
+            for x in range(iw):
+                a, b = win[top + y][left + x], img[y][x]
+                worst = max(worst, max(abs(a[c] - b[c]) for c in range(3)))
+        print(f'left {left} top {top}: the image {iw}x{ih} in the window {ww}x{wh}, max diff {worst}')
+        if worst > int(args[2]):
+            fail('something covers the image (the window differs from the image-only screenshot)')
+    elif cmd == 'model_inside':
+        w, h, px = read_png(args[0])
+        bg = tuple(round(v) for v in viridis(0.0))
+        n, box = 0, [w, h, -1, -1]
+        for y in range(h):
+            for x in range(w):
+                if max(abs(px[y][x][c] - bg[c]) for c in range(3)) > 6:
+                    n += 1
+                    box = [min(box[0], x), min(box[1], y), max(box[2], x), max(box[3], y)]
+        frac = n / (w * h)
+        print(f'{args[0]}: model {100 * frac:.1f}% of {w}x{h}, box x {box[0]}..{box[2]} y {box[1]}..{box[3]}')
+        if frac < float(args[1]):
+            fail('the model is (almost) not in the image')
+        if box[0] < 2 or box[1] < 2 or box[2] > w - 3 or box[3] > h - 3:
+            fail('the model touches the image border (not all of it is in view)')
+    elif cmd == 'legend':
+        w, h, px = read_png(args[0])
+        top = int(args[1])
+        found = None
+        for y in range(min(top, h)):
+            x = 0
+            while x < w and not found:
+                t0 = viridis_t(px[y][x], 10)
+                if t0 is None:
+                    x += 1
+                    continue
+                start, first, last = x, t0, t0
+                x += 1
+                while x < w:
+                    t = viridis_t(px[y][x], 10)
+                    if t is None or t < last - 0.02:
+                        break
+                    last = t
+                    x += 1
+                if x - start >= 40 and first < 0.1 and last > 0.9:
+                    found = (y, start, x - 1, first, last)
+            if found:
+                break
+        if not found:
+            fail(f'no viridis legend in the rows above {top}')
+        print(f'legend at row {found[0]}, x {found[1]}..{found[2]}, t {found[3]:.2f}..{found[4]:.2f}')
+    elif cmd == 'colormap':
+        w, h, px = read_png(args[0])
+        pw, ph, vals = read_pfm(args[1])
+        if (w, h) != (pw, ph):
+            fail(f'sizes differ: {w}x{h} vs {pw}x{ph}')
+        if len(args) > 2:
+            hi = float(args[2])  # a fixed range (transmittance: 0 .. 1)
+        else:
+            hi = max(v for row in vals for v in row if v == v and abs(v) != float('inf'))
+            hi = hi if hi > 0 else 1.0
+        worst, bad = 0.0, 0
+        for y in range(h):
+            for x in range(w):
+                want = viridis(vals[y][x] / hi)
+                d = max(abs(want[c] - px[y][x][c]) for c in range(3))
+                worst = max(worst, d)
+                bad += d > 2
+        print(f'{args[0]} vs viridis({args[1]} / {hi:.4g}): max diff {worst:.1f}, {bad} pixels off by > 2')
+        if bad > 0:
+            fail('the colours do not follow the values')
     else:
         sys.exit(f'unknown command {cmd}')
 

@@ -1,13 +1,21 @@
 #!/usr/bin/env bash
 # GUI test of `octocloud view` under Xvfb (Mesa llvmpipe), CPU backend, bundled bunny, 480x360.
-#   viewer_test.sh frames|interactive|errors OCTOCLOUD [PYTHON]
+#   viewer_test.sh frames|interactive|layout|taps|errors OCTOCLOUD [PYTHON]
 # frames:      --frames N --screenshot: right size, shows the cloud (varied, unlike a view with the
-#              model out of sight), equal to `octocloud render` at the same settings, panel option.
+#              model out of sight), equal to `octocloud render` at the same settings; with the panel
+#              the window is the image plus the docked panel and status line, the image uncovered;
+#              the panel scales with the DPI; the count AOV through the viridis colour map follows
+#              the CLI's values.
 # interactive: xdotool as a person: P screenshots into --screenshot-dir, a left drag changes the
 #              view, W draws the octree boxes (on the model only) and W again restores the image
 #              exactly, wheel and right drag move the camera, R gives the start image back exactly,
 #              F frames, Space pauses and resumes, a resize (down to 1x1 and back) keeps rendering
 #              at the new size, Esc quits with status 0.
+# layout:      the panel docked beside the image at 640x480, 1280x720, 320x240 and regrown: the image
+#              uncovered, the whole model in it (count AOV), the legend in the status line; Tab
+#              hides all UI, the collapse button and the splitter change the image's width.
+# taps:        frames slowed to 400 ms (OC_VIEWER_SLOW_FRAME_MS): a key tapped (pressed and
+#              released) within one frame still takes effect (W, V, P).
 # errors:      no DISPLAY, unwritable screenshot, missing model, over-budget resolution: one clear
 #              message and exit status 1, never a crash.
 set -u
@@ -56,22 +64,47 @@ frames_part() {
   xvfb "$bin" view "${common[@]}" --frames 1 --screenshot "$work/one.png" > /dev/null 2>&1 ||
     fail "view --frames 1 failed"
   check $png same one.png render.png 1
-  # With the panel: same size, the panel covers part of it.
+  # With the panel: the window is the image plus the panel at the left and the status line over
+  # the image; the image itself is uncovered (the same pixels as the image-only screenshot).
   xvfb "$bin" view "${common[@]}" --frames 4 --screenshot "$work/panel.png" --screenshot-panel \
     > /dev/null 2>&1 || fail "view --screenshot-panel failed"
-  check $png size panel.png 480 360
-  check $png differ view.png panel.png 0.10
-  # High-DPI: at Xft.dpi 192 (content scale 2) the panel is drawn twice as large.
-  xvfb-run -a -s "-screen 0 1280x800x24 -noreset" bash -c "$py '$here/x_set_dpi.py' 192 &&
-    '$bin' view ${common[*]} --frames 4 --screenshot '$work/panel2x.png' --screenshot-panel" \
+  check $png uncovered panel.png view.png 0
+  check $png size panel.png 786 382
+  # High-DPI: at Xft.dpi 192 (content scale 2) the panel and the status line are twice as large
+  # (an image wide enough that the panel's 45% cap does not bind at either scale).
+  xvfb "$bin" view "${common[@]}" --size 760x300 --frames 2 --screenshot "$work/wide.png" \
+    > /dev/null 2>&1 || fail "view --size 760x300 failed"
+  xvfb "$bin" view "${common[@]}" --size 760x300 --frames 2 --screenshot "$work/wide1x.png" \
+    --screenshot-panel > /dev/null 2>&1 || fail "view --size 760x300 --screenshot-panel failed"
+  xvfb-run -a -s "-screen 0 1600x900x24 -noreset" bash -c "$py '$here/x_set_dpi.py' 192 &&
+    '$bin' view ${common[*]} --size 760x300 --frames 2 --screenshot '$work/wide2x.png' --screenshot-panel" \
     > /dev/null 2>&1 || fail "view at 192 dpi failed"
-  check $png size panel2x.png 480 360
-  local f1 f2
-  f1=$($png differ view.png panel.png 0 | sed -n 's/.*diff [0-9]*, \([0-9.]*\)% pixels.*/\1/p')
-  f2=$($png differ view.png panel2x.png 0 | sed -n 's/.*diff [0-9]*, \([0-9.]*\)% pixels.*/\1/p')
-  echo "panel covers ${f1}% at 96 dpi, ${f2}% at 192 dpi"
-  $py -c "import sys; sys.exit(0 if float('$f2') > 1.3 * float('$f1') else 1)" ||
+  check $png uncovered wide1x.png wide.png 0
+  check $png uncovered wide2x.png wide.png 0
+  local m1 m2 l1 t1 l2 t2
+  m1=$($png uncovered wide1x.png wide.png 0 | sed -n 's/^left \([0-9]*\) top \([0-9]*\).*/\1 \2/p')
+  m2=$($png uncovered wide2x.png wide.png 0 | sed -n 's/^left \([0-9]*\) top \([0-9]*\).*/\1 \2/p')
+  echo "panel and status (px): $m1 at 96 dpi, $m2 at 192 dpi"
+  read -r l1 t1 <<< "$m1"
+  read -r l2 t2 <<< "$m2"
+  [ "${l2:-0}" -eq $((2 * ${l1:-0})) ] && [ "${t2:-0}" -eq $((2 * ${t1:-0})) ] ||
     fail "the panel did not scale with the content scale"
+  # The count AOV in the viewer: viridis of the CLI's values (same seed and size), with the legend.
+  xvfb "$bin" view "${common[@]}" --aov count --frames 4 --screenshot "$work/count.png" \
+    > /dev/null 2>&1 || fail "view --aov count failed"
+  "$bin" render "${common[@]}" --aov count --out "$work/count.pfm" > /dev/null 2>&1 ||
+    fail "render --aov count failed"
+  check $png colormap count.png count.pfm
+  check $png model_inside count.png 0.03
+  xvfb "$bin" view "${common[@]}" --aov count --frames 4 --screenshot "$work/count-panel.png" \
+    --screenshot-panel > /dev/null 2>&1 || fail "view --aov count --screenshot-panel failed"
+  check $png legend count-panel.png 22
+  # Transmittance of the physical medium: colours follow the values too.
+  xvfb "$bin" view "${common[@]}" "${phys[@]}" --aov transmittance --frames 4 \
+    --screenshot "$work/trans.png" > /dev/null 2>&1 || fail "view --aov transmittance failed"
+  "$bin" render "${common[@]}" "${phys[@]}" --aov transmittance --out "$work/trans.pfm" \
+    > /dev/null 2>&1 || fail "render --aov transmittance failed"
+  check $png colormap trans.png trans.pfm 1
   [ ! -e imgui.ini ] || fail "imgui.ini was written into the working folder"
 }
 
@@ -164,7 +197,8 @@ interactive_inner() {
   xdotool windowsize "$wid" 400 300
   sleep 1
   shot resized
-  check $png size resized.png 400 300
+  # The image beside the panel: 400 - 45% (180) by 300 - the status line (22).
+  check $png size resized.png 220 278
   check $png varied resized.png
   ls "$shots"/octocloud-*-2spp*.png > /dev/null || fail "no octocloud-*.png in --screenshot-dir"
   grep -q "^$shots/octocloud-.*spp.*\.png$" out.txt || fail "screenshot paths are not printed on stdout"
@@ -179,6 +213,136 @@ interactive_inner() {
   [ $rc -eq 0 ] || fail "viewer exited with $rc after Esc"
   cat err.txt
   echo "screenshots: $(ls "$shots" | wc -l)"
+}
+
+# ---- layout: runs inside one Xvfb --------------------------------------------------------------
+# Starts the viewer (extra arguments appended), waits for its window; sets $pid, $wid, $shots.
+start_viewer() {
+  shots="$work/shots-$1"
+  shift
+  mkdir -p "$shots"
+  "$bin" view --backend cpu --size 480x360 --screenshot-dir "$shots" "$@" > out.txt 2> err.txt &
+  pid=$!
+  wid=$(timeout 30 xdotool search --sync --onlyvisible --name '^octocloud' | head -1)
+  if [ -z "$wid" ]; then
+    fail "no viewer window"
+    kill "$pid"
+    return 1
+  fi
+  xdotool windowfocus --sync "$wid"
+  n=0
+}
+# Presses the keys $2 (P or shift+p) and waits until a screenshot with $3 spp lands; leaves it as
+# $work/$1.png.
+snap() {
+  local name=$1 keys=$2 spp=$3 f tries
+  for tries in $(seq 1 60); do
+    n=$((n + 1))
+    xdotool key "$keys"
+    for _ in $(seq 1 100); do
+      f=$(ls "$shots"/octocloud-*.png 2>/dev/null | wc -l)
+      [ "$f" -ge "$n" ] && break
+      sleep 0.1
+    done
+    f=$(ls -t "$shots"/octocloud-*.png 2>/dev/null | head -1)
+    if [ -z "$f" ]; then fail "no screenshot for $name"; return; fi
+    if [[ "$f" == *-${spp}spp*.png ]]; then cp "$f" "$work/$name.png"; return; fi
+    sleep 0.3
+  done
+  fail "no finished image for $name"
+}
+stop_viewer() {
+  xdotool key Escape
+  for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "$pid" 2>/dev/null; then
+    fail "Esc did not quit"
+    kill "$pid"
+  fi
+  wait "$pid" || fail "viewer exited with $? after Esc"
+}
+
+layout_inner() {
+  start_viewer layout --aov count --spp 1 || return
+  local size w h iw ih left top
+  for size in 640x480 1280x720 320x240 1000x700; do
+    w=${size%x*}
+    h=${size#*x}
+    xdotool windowsize "$wid" "$w" "$h"
+    sleep 1.5
+    snap "img-$size" p 1
+    snap "win-$size" shift+p 1
+    check $png size "win-$size.png" "$w" "$h"
+    read -r left top < <($png uncovered "win-$size.png" "img-$size.png" 0 |
+      sed -n 's/^left \([0-9]*\) top \([0-9]*\).*/\1 \2/p')
+    $png uncovered "win-$size.png" "img-$size.png" 0 || fail "$size: the image is covered"
+    echo "$size: panel $left px, status $top px"
+    # Docked: the panel takes a share of the width, at most 45%; the image the rest.
+    [ "${left:-0}" -ge $((w / 10)) ] && [ "${left:-0}" -le $((w * 45 / 100)) ] ||
+      fail "$size: panel width $left outside 10-45% of $w"
+    # The whole model is in the image (the start view backs off for a narrow image).
+    check $png model_inside "img-$size.png" 0.02
+    check $png legend "win-$size.png" "$top"
+  done
+  # Back to a size seen before (after 320x240): the same layout and image as then.
+  xdotool windowsize "$wid" 640 480
+  sleep 1.5
+  snap regrown p 1
+  check $png same img-640x480.png regrown.png 0
+  # Tab hides every part of the UI: the image is the whole window; Tab again brings it back.
+  xdotool key Tab
+  sleep 0.5
+  snap hidden p 1
+  check $png size hidden.png 640 480
+  check $png model_inside hidden.png 0.02
+  xdotool key Tab
+  sleep 0.5
+  # The collapse button (top-left of the panel) leaves a thin strip; its button opens it again.
+  xdotool mousemove --window "$wid" 17 17 click 1
+  sleep 0.8
+  snap collapsed p 1
+  read -r iw ih < <($png dims collapsed.png)
+  echo "collapsed: image ${iw}x${ih}"
+  [ "${iw:-0}" -ge 600 ] && [ "${iw:-0}" -lt 640 ] || fail "collapse: image width $iw, expected 600-639"
+  xdotool mousemove --window "$wid" 14 17 click 1
+  sleep 0.8
+  snap expanded p 1
+  check $png same img-640x480.png expanded.png 0
+  # The splitter: drag the panel's edge 60 px left, the image grows by 60.
+  read -r iw ih < <($png dims img-1000x700.png)
+  xdotool windowsize "$wid" 1000 700
+  sleep 1.5
+  local edge=$((1000 - iw - 3))
+  xdotool mousemove --window "$wid" "$edge" 300 mousedown 1
+  for i in $(seq 1 6); do xdotool mousemove --window "$wid" $((edge - 10 * i)) 300; sleep 0.05; done
+  xdotool mouseup 1
+  sleep 1
+  snap dragged p 1
+  local dw
+  read -r dw _ < <($png dims dragged.png)
+  echo "splitter: image width $iw -> $dw"
+  [ "${dw:-0}" -eq $((iw + 60)) ] || fail "splitter drag: image width $dw, expected $((iw + 60))"
+  stop_viewer
+}
+
+# ---- taps: runs inside one Xvfb ---------------------------------------------------------------
+taps_inner() {
+  OC_VIEWER_SLOW_FRAME_MS=400 start_viewer taps --spp 2 || return
+  snap start p 2
+  # W tapped: press and release a few ms apart, inside one 400 ms frame.
+  xdotool key --delay 5 w
+  sleep 1
+  snap boxes p 2
+  check $png overlay start.png boxes.png
+  xdotool key --delay 5 w
+  sleep 1
+  snap no_boxes p 2
+  check $png same start.png no_boxes.png 0
+  # Two taps in one frame are two presses: V V goes from beauty past count to transmittance.
+  xdotool key --delay 5 v v
+  sleep 1.5
+  snap trans p 2
+  check $png differ start.png trans.png 0.05
+  stop_viewer
 }
 
 errors_part() {
@@ -216,8 +380,13 @@ case $part in
     xvfb bash "$here/$(basename "$0")" interactive-inner "$bin" "$py"
     exit $? ;;
   interactive-inner) interactive_inner ;;
+  layout | taps)
+    xvfb bash "$here/$(basename "$0")" "$part-inner" "$bin" "$py"
+    exit $? ;;
+  layout-inner) layout_inner ;;
+  taps-inner) taps_inner ;;
   errors) errors_part ;;
-  *) echo "usage: $0 frames|interactive|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
+  *) echo "usage: $0 frames|interactive|layout|taps|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
 esac
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"
