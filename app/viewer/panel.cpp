@@ -247,9 +247,17 @@ void splitter(ViewSettings& s, const PanelFrame& f) {
     ImGui::InvisibleButton("##drag", ImVec2(std::max(1.0f, size.x), std::max(1.0f, size.y)));
     const bool active = ImGui::IsItemActive();
     if (ImGui::IsItemHovered() || active) ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeEW);
-    if (active && ImGui::GetIO().MouseDelta.x != 0.0f)
-      s.layout.panel_width = dragged_panel_width(f.layout, f.fb_width, f.unit,
-                                                 double(ImGui::GetIO().MouseDelta.x) * f.fb_scale);
+    // The panel's edge follows the mouse, keeping the offset at which it was grabbed (a cursor
+    // that jumped onto the splitter in the same frame adds nothing).
+    ImGuiStorage* storage = ImGui::GetStateStorage();
+    const ImGuiID id = ImGui::GetID("##grab-offset");
+    const float mouse_px = ImGui::GetIO().MousePos.x * float(f.fb_scale);
+    if (ImGui::IsItemActivated()) storage->SetFloat(id, mouse_px - float(f.layout.panel.w));
+    if (active) {
+      const float panel_px = mouse_px - storage->GetFloat(id, 0.0f);
+      s.layout.panel_width =
+          dragged_panel_width(f.layout, f.fb_width, f.unit, double(panel_px - f.layout.panel.w));
+    }
     if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left))
       s.layout.panel_width = LayoutChoice{}.panel_width;
     const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
@@ -277,8 +285,10 @@ PanelActions draw_panel(ViewSettings& s, const PanelInfo& info, const PanelFrame
     return a;
   }
   if (ImGui::Begin("octocloud", nullptr, kDocked)) {
-    // Widgets take the width left of their labels (the longest, "volume bounces", fits).
-    ImGui::PushItemWidth(-9.0f * ImGui::GetFontSize());
+    // Widgets take the width left of their labels (the longest, "volume bounces", fits), labels
+    // at most 45% of a narrow panel.
+    ImGui::PushItemWidth(
+        -std::min(9.0f * ImGui::GetFontSize(), 0.45f * ImGui::GetContentRegionAvail().x));
     if (ImGui::ArrowButton("##collapse", ImGuiDir_Left)) s.layout.collapsed = true;
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("collapse the panel to a strip");
     ImGui::SameLine();

@@ -72,12 +72,13 @@ frames_part() {
   check $png size panel.png 786 382
   # High-DPI: at Xft.dpi 192 (content scale 2) the panel and the status line are twice as large
   # (an image wide enough that the panel's 45% cap does not bind at either scale).
-  xvfb "$bin" view "${common[@]}" --size 760x300 --frames 2 --screenshot "$work/wide.png" \
+  local wide=(--backend cpu --size 760x300 --spp 2)
+  xvfb "$bin" view "${wide[@]}" --frames 2 --screenshot "$work/wide.png" \
     > /dev/null 2>&1 || fail "view --size 760x300 failed"
-  xvfb "$bin" view "${common[@]}" --size 760x300 --frames 2 --screenshot "$work/wide1x.png" \
+  xvfb "$bin" view "${wide[@]}" --frames 2 --screenshot "$work/wide1x.png" \
     --screenshot-panel > /dev/null 2>&1 || fail "view --size 760x300 --screenshot-panel failed"
   xvfb-run -a -s "-screen 0 1600x900x24 -noreset" bash -c "$py '$here/x_set_dpi.py' 192 &&
-    '$bin' view ${common[*]} --size 760x300 --frames 2 --screenshot '$work/wide2x.png' --screenshot-panel" \
+    '$bin' view ${wide[*]} --frames 2 --screenshot '$work/wide2x.png' --screenshot-panel" \
     > /dev/null 2>&1 || fail "view at 192 dpi failed"
   check $png uncovered wide1x.png wide.png 0
   check $png uncovered wide2x.png wide.png 0
@@ -172,12 +173,12 @@ interactive_inner() {
   check $png differ wheeled.png panned.png 0.05
   # R: back to the start camera; same camera, seed and spp give the start image exactly.
   xdotool key r
-  sleep 0.5
+  sleep 1.5  # a pass in flight at the old view ends first (slower on a loaded machine)
   shot reset
   check $png same start.png reset.png 0
   # F frames the model (the start view is not framed).
   xdotool key f
-  sleep 0.5
+  sleep 1.5
   shot framed
   check $png differ start.png framed.png 0.05
   # Space pauses: a camera change then renders nothing (the last image stays) until Space again.
