@@ -269,7 +269,9 @@ layout_inner() {
     w=${size%x*}
     h=${size#*x}
     xdotool windowsize "$wid" "$w" "$h"
-    sleep 1.5
+    # Until the first pass at the new size ends, the last image is shown stretched (and a
+    # screenshot would be that one): wait for it on a loaded machine too.
+    sleep 3
     snap "img-$size" p 1
     snap "win-$size" shift+p 1
     check $png size "win-$size.png" "$w" "$h"
@@ -286,7 +288,7 @@ layout_inner() {
   done
   # Back to a size seen before (after 320x240): the same layout and image as then.
   xdotool windowsize "$wid" 640 480
-  sleep 1.5
+  sleep 3
   snap regrown p 1
   check $png same img-640x480.png regrown.png 0
   # Tab hides every part of the UI: the image is the whole window; Tab again brings it back.
@@ -311,7 +313,7 @@ layout_inner() {
   # The splitter: drag the panel's edge 60 px left, the image grows by 60.
   read -r iw ih < <($png dims img-1000x700.png)
   xdotool windowsize "$wid" 1000 700
-  sleep 1.5
+  sleep 3
   local edge=$((1000 - iw - 3))
   xdotool mousemove --window "$wid" "$edge" 300 mousedown 1
   for i in $(seq 1 6); do xdotool mousemove --window "$wid" $((edge - 10 * i)) 300; sleep 0.05; done
