@@ -33,3 +33,11 @@ if(OC_HAVE_CUDA)
   target_link_libraries(oc_gpu_build_bench PRIVATE oc_app)
   target_compile_definitions(oc_gpu_build_bench PRIVATE OC_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 endif()
+
+# The wireframe overlay's frame time on the machine's GL (needs the viewer and a display: run
+# under xvfb-run on a machine without one).
+if(TARGET oc_viewer)
+  add_executable(oc_wireframe_bench viewer/wireframe_bench.cpp)
+  target_link_libraries(oc_wireframe_bench PRIVATE oc_viewer)
+  target_compile_definitions(oc_wireframe_bench PRIVATE OC_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+endif()
