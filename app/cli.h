@@ -14,7 +14,7 @@ struct RenderFlags {
   std::string scene, model, fill, eye, target, up, size, backend, light_cache, aov, out, stats;
   std::string medium, albedo, density;  // the physical medium's flags
   std::string tile, spp_range;  // render only: one part of a split render (app/render_part.h)
-  std::string res;                      // --res, read by parse_decimal (strtod), as the viewer does
+  std::string res;              // --res, read by parse_decimal (strtod), as the viewer does
   double alpha = 0, threshold = 0, fov = 0, max_octree_mb = 0, exposure = 0;
   double sigma_t = 0, g = 0;
   long long max_volume_bounces = 0;

@@ -40,7 +40,8 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
   MergeFlags merge_flags;
   CLI::App* merge = app.add_subcommand(
       "merge", "combine the parts of a --tile / --spp-range render into the whole image");
-  merge->add_option("--out", merge_flags.out, "merged image (.pfm or .exr linear, .png tone-mapped)")
+  merge
+      ->add_option("--out", merge_flags.out, "merged image (.pfm or .exr linear, .png tone-mapped)")
       ->required();
   merge->add_option("parts", merge_flags.parts, "part images (each with its IMAGE.json)")
       ->required();
