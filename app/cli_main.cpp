@@ -93,8 +93,9 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
     if (view->parsed()) {
       if (!viewer) {
         std::cerr
-            << "octocloud: this build has no viewer (GLFW, ImGui or glad were not found at build "
-               "time); use `octocloud render --out FILE.png`\n";
+            << "octocloud: this build has no viewer (configured with -DOC_WITH_VIEWER=OFF, or "
+               "GLFW, ImGui or glad were not found at build time); use `octocloud render --out "
+               "FILE.png`\n";
         return 1;
       }
       if (view_only.frames < 0) throw Error("--frames must be >= 0");

@@ -15,7 +15,9 @@ namespace oc {
 // reader and the round-trip test (tests/unit/test_scene_write.cpp), then these counts.
 static_assert(field_count<Scene>() == 24, "Scene changed: update scene_json and its reader");
 static_assert(field_count<Camera>() == 4, "Camera changed: update scene_json and its reader");
-static_assert(field_count<FrameSettings>() == 5, "FrameSettings changed: update scene_json");
+// FrameSettings' band of rows and first sample (row_begin, rows, first_sample) are not written:
+// they choose a part of a split render (--tile, --spp-range), and a scene is the whole render.
+static_assert(field_count<FrameSettings>() == 8, "FrameSettings changed: update scene_json");
 
 namespace {
 
