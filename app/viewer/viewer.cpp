@@ -151,7 +151,8 @@ void ViewerApp::frame() {
   const PanelActions actions = draw_panel(settings_, info, panel_frame);
   draw_status_bar(settings_, info, panel_frame);
   if (!settings_.layout.ui_hidden) draw_help_overlay(settings_.show_help);
-  handoff_.draw_toasts();
+  handoff_.draw_toasts(layout_.panel, !settings_.layout.collapsed && !settings_.layout.ui_hidden,
+                       fb_scale_);
   const bool ui_dragging = ImGui::IsAnyItemActive();
   imgui_.end_frame();
 
