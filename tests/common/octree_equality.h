@@ -117,6 +117,11 @@ inline std::vector<BuildCase> build_cases(bool large) {
 
 // Every byte the renderer, the wireframe and the exports read: header, node array, leaf codes,
 // bricks and their base, coverage.
+// memcmp of n bytes; none (and no pointer read, an empty vector's data() may be null) for n = 0.
+inline int compare_bytes(const void* a, const void* b, size_t n) {
+  return n == 0 ? 0 : std::memcmp(a, b, n);
+}
+
 inline void expect_identical(const Octree& ref, const Octree& got, const std::string& name) {
   // Field by field (the struct has padding): doubles compared as bits.
   const OctreeHeader &a = ref.header, &b = got.header;
@@ -134,12 +139,12 @@ inline void expect_identical(const Octree& ref, const Octree& got, const std::st
   ASSERT_EQ(ref.leaf_codes.size(), got.leaf_codes.size()) << name;
   ASSERT_EQ(ref.bricks.size(), got.bricks.size()) << name;
   ASSERT_EQ(ref.coverage.size(), got.coverage.size()) << name;
-  EXPECT_EQ(0,
-            std::memcmp(ref.nodes.data(), got.nodes.data(), ref.nodes.size() * sizeof(OctreeNode)))
+  EXPECT_EQ(
+      0, compare_bytes(ref.nodes.data(), got.nodes.data(), ref.nodes.size() * sizeof(OctreeNode)))
       << name << ": nodes";
   EXPECT_TRUE(ref.leaf_codes == got.leaf_codes) << name << ": leaf codes";
-  EXPECT_EQ(
-      0, std::memcmp(ref.bricks.data(), got.bricks.data(), ref.bricks.size() * sizeof(OctreeBrick)))
+  EXPECT_EQ(0, compare_bytes(ref.bricks.data(), got.bricks.data(),
+                             ref.bricks.size() * sizeof(OctreeBrick)))
       << name << ": bricks";
   size_t coverage_diffs = 0;
   for (size_t i = 0; i < ref.coverage.size(); ++i)
