@@ -6,6 +6,8 @@
 add_executable(oc_viewer_tests ${CMAKE_CURRENT_LIST_DIR}/viewer_logic_test.cpp
                                ${CMAKE_CURRENT_LIST_DIR}/viewer_layout_test.cpp)
 target_link_libraries(oc_viewer_tests PRIVATE oc_viewer_core GTest::gtest GTest::gtest_main)
+# tests/unit/test_helpers.h (the shared test meshes) names the bundled assets' folder.
+target_compile_definitions(oc_viewer_tests PRIVATE OC_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 if(OC_SANITIZE MATCHES "thread")
   target_sources(oc_viewer_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../sanitizers/tbb_serial_for_tsan.cpp)
 endif()

@@ -15,6 +15,7 @@
 #include "app/viewer_core/view_settings.h"
 #include "app/viewer_core/wireframe_boxes.h"
 #include "octree/build.h"
+#include "tests/unit/test_helpers.h"
 
 namespace oc {
 namespace {
@@ -291,18 +292,7 @@ TEST(KeyQueue, IsBoundedKeepingTheNewest) {
 // ---- wireframe levels --------------------------------------------------------------------
 
 Mesh cube_mesh() {
-  Mesh m;
-  m.source = "cube";
-  for (int v = 0; v < 8; ++v)
-    m.positions.push_back(
-        Vec3((v & 1) ? 0.5f : -0.5f, (v & 2) ? 0.5f : -0.5f, (v & 4) ? 0.5f : -0.5f));
-  const uint32_t q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                            {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : q) {
-    m.triangles.push_back({f[0], f[1], f[2]});
-    m.triangles.push_back({f[0], f[2], f[3]});
-  }
-  return m;
+  return test::make_box(Vec3(-0.5f), Vec3(0.5f));
 }
 
 TEST(WireframeLevels, LevelRangesAndTheReadableLevel) {

@@ -22,27 +22,12 @@
 #include "base/check.h"
 #include "octree/morton.h"
 #include "octree/resolution_budget.h"
+#include "tests/unit/test_helpers.h"
 
 namespace oc {
 namespace {
 
 const std::string kBunny = std::string(OC_SOURCE_DIR) + "/assets/bunny.obj";
-
-// Axis-aligned box mesh [lo, hi] (12 triangles).
-Mesh box_mesh(Vec3 lo, Vec3 hi) {
-  Mesh m;
-  m.source = "box";
-  for (int v = 0; v < 8; ++v)
-    m.positions.push_back(
-        Vec3((v & 1) ? hi.x : lo.x, (v & 2) ? hi.y : lo.y, (v & 4) ? hi.z : lo.z));
-  const uint32_t q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                            {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : q) {
-    m.triangles.push_back({f[0], f[1], f[2]});
-    m.triangles.push_back({f[0], f[2], f[3]});
-  }
-  return m;
-}
 
 Octree build(const Mesh& m, double r, Fill fill = Fill::Shell) {
   BuildOptions o;
@@ -137,7 +122,7 @@ TEST(FrameScheduler, ReducedSize) {
 // ---- wireframe boxes -------------------------------------------------------------------------
 
 TEST(WireframeBoxes, LeavesThenEveryInnerLevel) {
-  const Octree t = build(box_mesh(Vec3(-0.5f, -0.3f, -0.2f), Vec3(0.5f, 0.3f, 0.2f)), 0.1);
+  const Octree t = build(test::make_box(Vec3(-0.5f, -0.3f, -0.2f), Vec3(0.5f, 0.3f, 0.2f)), 0.1);
   const WireframeBoxes w = make_wireframe_boxes(t, 1u << 20);
   ASSERT_EQ(w.leaf_boxes, t.header.leaf_count);
   ASSERT_TRUE(w.inner_levels);
@@ -169,7 +154,7 @@ TEST(WireframeBoxes, LeavesThenEveryInnerLevel) {
 }
 
 TEST(WireframeBoxes, InnerLevelsAreTheUniquePrefixes) {
-  const Octree t = build(box_mesh(Vec3(-0.5f, -0.5f, -0.5f), Vec3(0.5f, 0.4f, 0.3f)), 0.05);
+  const Octree t = build(test::make_box(Vec3(-0.5f, -0.5f, -0.5f), Vec3(0.5f, 0.4f, 0.3f)), 0.05);
   const WireframeBoxes w = make_wireframe_boxes(t, 1u << 20);
   const uint32_t depth = t.header.depth;
   size_t at = w.leaf_boxes;
@@ -192,7 +177,7 @@ TEST(WireframeBoxes, InnerLevelsAreTheUniquePrefixes) {
 }
 
 TEST(WireframeBoxes, LargeTreesAreCappedAndSaySo) {
-  const Octree t = build(box_mesh(Vec3(-0.5f, -0.5f, -0.5f), Vec3(0.5f, 0.5f, 0.5f)), 0.1);
+  const Octree t = build(test::make_box(Vec3(-0.5f, -0.5f, -0.5f), Vec3(0.5f, 0.5f, 0.5f)), 0.1);
   const size_t leaves = t.header.leaf_count;
   const WireframeBoxes only_leaves = make_wireframe_boxes(t, leaves + 1);
   EXPECT_FALSE(only_leaves.inner_levels);
