@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +17,7 @@
 #include "mesh/mesh.h"
 #include "octree/build.h"
 #include "octree/octree.h"
+#include "tests/unit/test_helpers.h"
 
 namespace oc::test {
 
@@ -29,7 +33,7 @@ inline std::string equality_asset(const std::string& name) {
 }
 
 // A long sliver and a zero-area triangle on the diagonal (the foundation tests' slivers), a
-// quad and a cube whose faces lie on cell faces, a lone triangle, a UV sphere.
+// quad and a cube whose faces lie on cell faces, a lone triangle.
 inline std::vector<std::shared_ptr<const Mesh>> small_meshes() {
   std::vector<std::shared_ptr<const Mesh>> out;
   auto sliver = std::make_shared<Mesh>();
@@ -69,6 +73,30 @@ inline std::vector<std::shared_ptr<const Mesh>> small_meshes() {
   return out;
 }
 
+// A closed UV sphere (96 x 192, 36,480 triangles, as many as the dragon's res3 model) whose
+// radius is modulated by 1 + 0.15 sin(5x) sin(7y) sin(3z): thin bumps and saddles at every
+// resolution, in every build, whether or not the dragon has been fetched.
+inline std::shared_ptr<const Mesh> bumpy_sphere() {
+  auto m = std::make_shared<Mesh>(make_sphere(96, 192));
+  m->source = "bumpy sphere";
+  for (Vec3& p : m->positions) {
+    const float k =
+        1.0f + 0.15f * std::sin(5.0f * p.x) * std::sin(7.0f * p.y) * std::sin(3.0f * p.z);
+    p = Vec3(p.x * k, p.y * k, p.z * k);
+  }
+  return m;
+}
+
+// The dragon's models come from scripts/fetch-assets.sh (npm), not the repository: a clone
+// that has not fetched them (CI) runs the other cases, and says so once.
+inline bool dragon_fetched(const std::string& file) {
+  const bool there = std::filesystem::exists(equality_asset(file));
+  if (!there)
+    std::printf("  %s not fetched (scripts/fetch-assets.sh): its cases are left out\n",
+                file.c_str());
+  return there;
+}
+
 // The cases: the bundled bunny at several resolutions, the dragon's res4 and res3 models, both
 // fills, with and without coverage; the small meshes at coarse to fine (and non-power-of-two)
 // resolutions, depth 0 and 1 included. `gpu_scale`: also the full-resolution dragon and finer
@@ -89,17 +117,24 @@ inline std::vector<BuildCase> build_cases(bool large) {
   for (double r : {0.05, 0.02, 0.01, 0.0075, 0.005})
     for (Fill f : {Fill::Shell, Fill::Solid}) add("bunny", bunny, r, f, r >= 0.01);
   if (large) add("bunny", bunny, 0.002, Fill::Shell, false);
-  const auto res4 =
-      std::make_shared<const Mesh>(load_mesh(equality_asset("dragon_vrip_res4.ply.gz")));
-  const auto res3 =
-      std::make_shared<const Mesh>(load_mesh(equality_asset("dragon_vrip_res3.ply.gz")));
-  for (Fill f : {Fill::Shell, Fill::Solid}) {
-    add("dragon res4", res4, 0.01, f, true);
-    add("dragon res4", res4, 0.004, f, false);
-    add("dragon res3", res3, 0.01, f, f == Fill::Solid);
-    add("dragon res3", res3, 0.005, f, false);
+  const auto bumpy = bumpy_sphere();
+  add("bumpy sphere", bumpy, 0.01, Fill::Shell, true);
+  add("bumpy sphere", bumpy, 0.005, Fill::Shell, false);
+  add("bumpy sphere", bumpy, 0.02, Fill::Solid, true);
+  add("bumpy sphere", bumpy, 0.01, Fill::Solid, false);
+  if (dragon_fetched("dragon_vrip_res4.ply.gz") && dragon_fetched("dragon_vrip_res3.ply.gz")) {
+    const auto res4 =
+        std::make_shared<const Mesh>(load_mesh(equality_asset("dragon_vrip_res4.ply.gz")));
+    const auto res3 =
+        std::make_shared<const Mesh>(load_mesh(equality_asset("dragon_vrip_res3.ply.gz")));
+    for (Fill f : {Fill::Shell, Fill::Solid}) {
+      add("dragon res4", res4, 0.01, f, true);
+      add("dragon res4", res4, 0.004, f, false);
+      add("dragon res3", res3, 0.01, f, f == Fill::Solid);
+      add("dragon res3", res3, 0.005, f, false);
+    }
   }
-  if (large) {
+  if (large && dragon_fetched("dragon_vrip.ply.gz")) {
     const auto full = std::make_shared<const Mesh>(load_mesh(equality_asset("dragon_vrip.ply.gz")));
     for (Fill f : {Fill::Shell, Fill::Solid}) add("dragon", full, 0.005, f, true);
     add("dragon", full, 0.002, Fill::Shell, false);
