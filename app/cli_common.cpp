@@ -67,6 +67,11 @@ void add_render_flags(CLI::App& cmd, RenderFlags& f) {
   cmd.add_option("--backend", f.backend, "cpu | cuda | auto (default auto)");
   cmd.add_option("--light-cache", f.light_cache,
                  "on | off: per-leaf light cache or shadow rays per voxel");
+  cmd.add_option("--light-cache-method", f.light_cache_method,
+                 "exact | sweep: one shadow ray per leaf and light sample (default), or the "
+                 "experimental sweep through the leaves' box (biased)");
+  f.o_lcs = cmd.add_option("--light-cache-samples", f.light_cache_samples,
+                           "light-sphere samples the cache averages per leaf (default 64)");
   cmd.add_option("--aov", f.aov, "beauty | transmittance | count | optical-depth");
   cmd.add_option("--medium", f.medium,
                  "report | physical: the report's opacity per leaf, or extinction per unit length");
@@ -153,6 +158,14 @@ RenderJob make_job(const RenderFlags& f, const std::string& default_scene) {
       job.scene.estimator = LightEstimator::ShadowRays;
     else
       throw Error("--light-cache expects on or off, got '" + f.light_cache + "'");
+  }
+  if (!f.light_cache_method.empty())
+    job.scene.light_cache_method =
+        parse_enum(kLightCacheMethodNames, f.light_cache_method, "--light-cache-method");
+  if (f.o_lcs && f.o_lcs->count()) {
+    if (f.light_cache_samples < 1 || f.light_cache_samples > 1048576)
+      throw Error("--light-cache-samples must be in [1, 1048576]");
+    job.scene.light_cache_samples = uint32_t(f.light_cache_samples);
   }
   if (!f.aov.empty()) job.frame.aov = parse_enum(kAovNames, f.aov, "--aov");
   if (!f.medium.empty()) job.scene.model = parse_enum(kCloudModelNames, f.medium, "--medium");

@@ -17,6 +17,8 @@
 #include "app/renderer_factory.h"
 #include "base/check.h"
 #include "mesh/input_limits.h"
+#include "render/cpu_device.h"
+#include "render/light_cache_build.h"
 
 namespace oc {
 
@@ -106,14 +108,22 @@ int run_render(const RenderFlags& f) {
             << tree.build_seconds << " s\n";
 
   std::cerr << note << "\n";  // after the input is known good: an error stays one line
-  // The light cache costs leaves x samples shadow traversals up front; shadow rays cost about
-  // one traversal per voxel a path passes (~10 a path) per sample. Where the cache would cost
-  // more than the whole render's shadow rays (a fine resolution, a small image), shadow rays
-  // give the same expectation for less: used unless --light-cache on insists.
+  // The exact light cache costs leaves x samples shadow traversals up front; shadow rays cost
+  // about one traversal per voxel a path passes (~10 a path) per sample. The sweep costs box cells
+  // x samples updates, each about 1/50 of a shadow traversal (BENCHMARKS.md, "Light cache").
+  // Where the cache would cost more than the whole render's shadow rays (a fine resolution, a
+  // small image), shadow rays give the same expectation for less: used unless --light-cache on
+  // insists.
   std::string estimator_reason = "as asked";
+  const LightSweepIndex sweep_index =
+      reads_light_cache(job.scene) ? make_light_sweep_index(tree.leaf_codes) : LightSweepIndex{};
+  const double box_cells =
+      double(sweep_index.n[0]) * double(sweep_index.n[1]) * double(sweep_index.n[2]);
   if (reads_light_cache(job.scene)) {
-    const double cache_cost =
-        double(tree.header.leaf_count) * std::max<uint32_t>(1, job.scene.light_cache_samples);
+    const double k = double(std::max<uint32_t>(1, job.scene.light_cache_samples));
+    const double cache_cost = job.scene.light_cache_method == LightCacheMethod::Sweep
+                                  ? box_cells * k / 50.0
+                                  : double(tree.header.leaf_count) * k;
     const double shadow_cost = double(job.frame.width) * job.frame.height * job.spp * 10.0;
     if (cache_cost > shadow_cost && !job.light_cache_forced) {
       job.scene.estimator = LightEstimator::ShadowRays;
@@ -126,10 +136,12 @@ int run_render(const RenderFlags& f) {
     }
   }
   if (reads_light_cache(job.scene)) {
-    // The cache: a float per leaf and, while it is built, one per leaf per chunk of samples.
-    const uint32_t samples = std::max<uint32_t>(1, job.scene.light_cache_samples);
+    // The cache: a float per leaf; the sweep's index (12 bytes a leaf, a bit a box cell) and two
+    // layers per light sample, or the exact cache's float per leaf per chunk of samples.
     const double cache_bytes =
-        double(tree.header.leaf_count) * 4.0 * (1.0 + double((samples + 63) / 64));
+        double(tree.header.leaf_count) * 16.0 + box_cells / 8.0 +
+        LightCacheBuilder<CpuDevice>::scratch_bytes(tree.header, sweep_index, job.scene);
+    const uint32_t samples = std::max<uint32_t>(1, job.scene.light_cache_samples);
     const double used = double(mesh_bytes(mesh)) + double(tree.bytes()) +
                         double(tree.coverage_bytes()) + double(frame_bytes(job));
     if (used + cache_bytes > job.max_memory_mb * 1048576.0) {
@@ -186,6 +198,10 @@ int run_render(const RenderFlags& f) {
       s["light_estimator"] = enum_name(kEstimatorNames, job.scene.estimator);
       s["light_estimator_reason"] = estimator_reason;
       s["light_cache_seconds"] = renderer->stats().light_cache_seconds;
+      s["light_cache_method"] =
+          enum_name(kLightCacheMethodNames, renderer->stats().light_cache_builds > 0
+                                                ? renderer->stats().light_cache_method
+                                                : job.scene.light_cache_method);
       s["max_memory_mb"] = job.max_memory_mb;
       s["alpha"] = job.scene.alpha;
       s["threshold"] = job.scene.threshold;

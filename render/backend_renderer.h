@@ -22,6 +22,7 @@
 #include "base/check.h"
 #include "render/film.h"
 #include "render/kernels.h"
+#include "render/light_cache_build.h"
 #include "render/renderer.h"
 
 namespace oc {
@@ -84,7 +85,7 @@ class BackendRenderer final : public Renderer {
  public:
   template <class... Args>
   explicit BackendRenderer(Args&&... device_args)
-      : dev_(std::forward<Args>(device_args)...), film_(dev_) {}
+      : dev_(std::forward<Args>(device_args)...), film_(dev_), cache_builder_(dev_) {}
 
   Backend backend() const override { return Device::kBackend; }
   std::string device_name() const override { return dev_.name(); }
@@ -105,7 +106,8 @@ class BackendRenderer final : public Renderer {
     // The physical medium's coverage density, one byte a leaf, when the octree has it.
     typename Device::template Buffer<uint8_t> coverage;
     if (!tree.coverage.empty()) dev_.upload(coverage, tree.coverage, "the leaf coverage");
-    dev_.synchronize();  // no kernel still reads the arrays about to be released
+    dev_.synchronize();               // no kernel still reads the arrays about to be released
+    cache_builder_.set_octree(tree);  // the light sweep's index (swapped in when it succeeded)
     nodes_.swap(nodes);
     bricks_.swap(bricks);
     leaf_codes_.swap(leaf_codes);
@@ -115,7 +117,39 @@ class BackendRenderer final : public Renderer {
     brick_base_ = tree.brick_base;
     have_tree_ = true;
     cache_valid_ = false;
+    cache_.resize(0, "the light cache");
     film_.clear();
+  }
+
+  void prepare_light_cache() override {
+    check_ready();
+    ensure_light_cache();
+  }
+  void read_light_cache(std::vector<float>& out) override {
+    out.clear();
+    if (cache_valid_) dev_.download(cache_, out);
+  }
+
+  void set_light_cache_deferred(bool deferred) override { cache_deferred_ = deferred; }
+  bool light_cache_wanted() const override {
+    return have_tree_ && have_frame_ && !cache_valid_ && frame_.aov == Aov::Beauty &&
+           reads_light_cache(scene_);
+  }
+  bool set_light_cache(const std::vector<float>& cache, const Scene& for_scene,
+                       const LightCacheReport& report, double seconds) override {
+    if (!have_tree_ || !have_frame_ || cache.size() != header_.leaf_count ||
+        !same_light_cache(for_scene, scene_))
+      return false;
+    typename Device::template Buffer<float> values;
+    dev_.upload(values, cache, "the light cache");
+    dev_.synchronize();
+    cache_.swap(values);
+    cache_valid_ = true;
+    stats_.light_cache_seconds = seconds;
+    stats_.light_cache_method = report.method;
+    ++stats_.light_cache_builds;
+    film_.clear();  // the estimator changes (shadow rays until now): a new accumulation
+    return true;
   }
 
   bool set_frame(const Scene& scene, const Camera& camera, const FrameSettings& frame) override {
@@ -123,6 +157,8 @@ class BackendRenderer final : public Renderer {
     OC_CHECK_GT(frame.height, 0);
     if (have_frame_ && scene == scene_ && camera == camera_ && frame == frame_) return false;
     if (!have_frame_ || !same_light_cache(scene_, scene)) cache_valid_ = false;
+    // Seed changes move the cache's light samples.
+    if (have_frame_ && frame.seed != frame_.seed) cache_valid_ = false;
     scene_ = scene;
     camera_ = camera;
     frame_ = frame;
@@ -188,30 +224,24 @@ class BackendRenderer final : public Renderer {
   uint32_t pixels() const { return uint32_t(film_.pixels()); }
   RenderParams params() {
     const OctreeView view{header_, nodes_.get(), bricks_.get(), brick_base_};
-    return make_render_params(view, cache_.get(), have_coverage_ ? coverage_.get() : nullptr,
-                              scene_, camera_, frame_);
+    return make_render_params(view, cache_valid_ ? cache_.get() : nullptr,
+                              have_coverage_ ? coverage_.get() : nullptr, scene_, camera_, frame_);
   }
   // Only a beauty render of the report's model with the cache estimator reads the cache: AOVs,
-  // shadow rays and the physical medium never build it.
+  // shadow rays and the physical medium never build it. Deferred (the viewer builds the cache on
+  // another thread, set_light_cache): nothing is built here, and until the cache arrives the
+  // pass renders with shadow rays (params() passes no cache), which have the same expectation.
   void ensure_light_cache() {
-    if (cache_valid_ || frame_.aov != Aov::Beauty || !reads_light_cache(scene_)) return;
+    if (cache_valid_ || cache_deferred_ || frame_.aov != Aov::Beauty || !reads_light_cache(scene_))
+      return;
     cache_.resize(header_.leaf_count, "the light cache");
     RenderParams p = params();
     p.light_cache = nullptr;
-    const uint32_t samples = std::max<uint32_t>(1, scene_.light_cache_samples);
-    const size_t n_partial = size_t(header_.leaf_count) * light_cache_chunks(samples);
-    if (n_partial > 0xffffffffull)
-      throw Error(
-          "light cache: too many leaves x samples for one launch (lower light_cache_samples)");
-    cache_partial_.resize(n_partial, "the light cache's partial sums");
+    LightCacheReport report;
     stats_.light_cache_seconds = dev_.timed([&] {
-      dev_.for_each(uint32_t(n_partial),
-                    LightCachePartialKernel{p, leaf_codes_.get(), cache_partial_.get()},
-                    "light cache");
-      dev_.for_each(header_.leaf_count,
-                    LightCacheReduceKernel{cache_partial_.get(), samples, cache_.get()},
-                    "light cache reduction");
+      cache_builder_.build(p, leaf_codes_.get(), cache_.get(), LightCacheControl{}, report);
     });
+    stats_.light_cache_method = report.method;
     cache_valid_ = true;
     ++stats_.light_cache_builds;
   }
@@ -223,13 +253,15 @@ class BackendRenderer final : public Renderer {
   uint32_t brick_base_ = 0;
   typename Device::template Buffer<uint64_t> leaf_codes_;
   typename Device::template Buffer<uint8_t> coverage_;
-  typename Device::template Buffer<float> cache_, cache_partial_;
+  typename Device::template Buffer<float> cache_;
+  LightCacheBuilder<Device> cache_builder_;  // after dev_
   OctreeHeader header_{};
   Scene scene_{};
   Camera camera_{};
   FrameSettings frame_{};
   RenderStats stats_{};
   bool have_tree_ = false, have_frame_ = false, cache_valid_ = false, have_coverage_ = false;
+  bool cache_deferred_ = false;
 };
 
 }  // namespace oc

@@ -52,7 +52,8 @@ void with_render_pass_kernel(const RenderParams& p, const FilmView& film, uint32
     launch(RenderPassKernel<PassKind::ReportBeauty>{p, film, first, samples});
 }
 
-// Per-leaf light cache: the mean over light_cache_samples points y on the light's sphere of
+// The exact per-leaf light cache (Scene::light_cache_method Exact; the sweep is
+// render/light_cache_sweep.h): the mean over light_cache_samples points y on the light's sphere of
 // T(x, y) / |y - x|^2 from the leaf's centre x, i.e. exactly the factor the shadow-ray estimator
 // draws one sample of per voxel (transmittance times the 1/d^2 fall-off). The cached estimator
 // therefore has the same expectation; its only error is the cache's own Monte Carlo error,
@@ -70,7 +71,9 @@ struct LightCachePartialKernel {
   RenderParams params;         // params.light_cache must be null here
   const uint64_t* leaf_codes;  // Morton code per leaf
   float* partial;              // leaves * chunks floats: sum of T / d^2 over the chunk's samples
-  OC_HD void operator()(uint32_t index) const {
+  uint32_t first = 0;          // this launch computes partial[first + i]
+  OC_HD void operator()(uint32_t i) const {
+    const uint32_t index = first + i;
     const uint32_t samples =
         params.scene.light_cache_samples > 0 ? params.scene.light_cache_samples : 1;
     const uint32_t chunks = light_cache_chunks(samples);

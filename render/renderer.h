@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "base/enum_names.h"
 #include "octree/octree.h"
@@ -40,7 +41,10 @@ struct RenderStats {
   double last_pass_seconds =
       0.0;  // the last render_pass (CUDA events on the GPU, steady clock on the CPU)
   uint32_t light_cache_builds = 0;  // light caches built since the renderer was made
+  LightCacheMethod light_cache_method = LightCacheMethod::Exact;  // of the last build
 };
+
+struct LightCacheReport;  // render/light_cache_build.h
 
 class Renderer {
  public:
@@ -65,6 +69,24 @@ class Renderer {
   // Benchmark: traverses every pixel's primary ray (no jitter) `repeats` times, counting loop
   // steps; returns seconds (CUDA events on the GPU) and the total steps.
   virtual double time_primary_traversal(uint32_t repeats, uint64_t& steps) = 0;
+
+  // The light cache built elsewhere (the viewer's builder thread, render/light_cache_host.h):
+  // when deferred, render_pass never builds it, and renders with shadow rays (the same
+  // expectation) while the frame's cache is missing. light_cache_wanted: the frame reads a cache
+  // that is not there. set_light_cache installs one (host memory, a float per leaf) computed for
+  // for_scene and resets accumulation; false (and nothing changes) when it no longer fits the
+  // octree or the frame's scene.
+  virtual void set_light_cache_deferred(bool deferred) = 0;
+  virtual bool light_cache_wanted() const = 0;
+  virtual bool set_light_cache(const std::vector<float>& cache, const Scene& for_scene,
+                               const LightCacheReport& report, double seconds) = 0;
+
+  // Builds the frame's light cache now if it reads one and it is missing (as the next pass would;
+  // not when deferred). Benchmarks time it through stats().light_cache_seconds.
+  virtual void prepare_light_cache() = 0;
+  // The light cache in host memory, a float per leaf (units 1 / world length^2); empty when none
+  // is valid.
+  virtual void read_light_cache(std::vector<float>& out) = 0;
 
   uint32_t samples_done() const { return stats().samples; }
 };

@@ -215,6 +215,23 @@ PanelActions draw_panel(ViewSettings& s, const PanelInfo& info) {
   return a;
 }
 
+void draw_wait_overlay(const WaitStatus& status) {
+  if (!status.active()) return;
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  const std::string text = status.text();
+  const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+  const float pad = 6.0f;
+  const ImVec2 lo(vp->WorkPos.x + pad, vp->WorkPos.y + vp->WorkSize.y - size.y - 3.0f * pad);
+  const ImVec2 hi(lo.x + size.x + 2.0f * pad, lo.y + size.y + 2.0f * pad);
+  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  dl->AddRectFilled(lo, hi, IM_COL32(0, 0, 0, 170), 3.0f);
+  if (status.fraction >= 0.0f)
+    dl->AddRectFilled(ImVec2(lo.x, hi.y - 3.0f),
+                      ImVec2(lo.x + (hi.x - lo.x) * std::min(1.0f, status.fraction), hi.y),
+                      IM_COL32(90, 170, 255, 230));
+  dl->AddText(ImVec2(lo.x + pad, lo.y + pad), IM_COL32(255, 255, 255, 255), text.c_str());
+}
+
 void draw_help_overlay(bool& open) {
   if (!open) return;
   const ImGuiViewport* vp = ImGui::GetMainViewport();

@@ -65,8 +65,8 @@ int ViewerApp::run() {
 void ViewerApp::frame() {
   // Wait for events only when there is nothing to render (no busy loop at the target spp). While
   // a pass runs on the worker, wait about a 60 Hz frame; the worker's end of pass wakes us early.
-  window_.process_events(
-      render_.event_wait(settings_, shot_.pending, model_.building() ? 0.03 : 0.05));
+  window_.process_events(render_.event_wait(
+      settings_, shot_.pending, model_.building() || render_.making_light_cache() ? 0.03 : 0.05));
   const Clock::time_point t0 = Clock::now();
   rendered_this_frame_ = false;
 
@@ -103,6 +103,7 @@ void ViewerApp::frame() {
   imgui_.begin_frame();
   const PanelActions actions = draw_panel(settings_, panel_info(fw, fh));
   draw_help_overlay(settings_.show_help);
+  draw_wait_overlay(wait_status());
   const bool ui_dragging = ImGui::IsAnyItemActive();
   imgui_.end_frame();
 
@@ -167,8 +168,10 @@ void ViewerApp::capture(const ScreenshotRequest& request, int fw, int fh) {
   std::string path = request.path;
   try {
     if (path.empty())
-      path = unique_screenshot_path(flags_.screenshot_dir,
-                                    screenshot_file_name(std::time(nullptr), render_.shown_spp()));
+      path = unique_screenshot_path(
+          flags_.screenshot_dir,
+          screenshot_file_name(std::time(nullptr), render_.shown_spp(),
+                               render_.shown_with_shadow_rays() ? "shadow-rays" : ""));
     const std::vector<uint8_t> rgba = read_back_buffer(fw, fh);
     save_screenshot(path, rgba, fw, fh);
     screenshot_message_ = "saved " + path;
@@ -180,6 +183,10 @@ void ViewerApp::capture(const ScreenshotRequest& request, int fw, int fh) {
       exit_code_ = 1;
     }
   }
+}
+
+WaitStatus ViewerApp::wait_status() const {
+  return combine(model_.wait_status(), render_.wait_status());
 }
 
 PanelInfo ViewerApp::panel_info(int fw, int fh) const {

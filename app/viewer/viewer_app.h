@@ -46,6 +46,8 @@ class ViewerApp {
   void draw(int fb_width, int fb_height);
   void capture(const ScreenshotRequest& request, int fb_width, int fb_height);
   PanelInfo panel_info(int fb_width, int fb_height) const;
+  // What the viewer waits for (octree build, light cache), for the line over the image.
+  WaitStatus wait_status() const;
 
   RenderJob job_;
   ViewFlags flags_;

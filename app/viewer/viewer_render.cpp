@@ -54,6 +54,8 @@ ViewerRender::ViewerRender(const RenderJob& job, bool synchronous)
   const bool cuda = renderer_->backend() == Backend::Cuda;
   scheduler_ = cuda ? FrameScheduler(0.025, 64) : FrameScheduler(0.03, 1);
   async_passes_ = !cuda && !synchronous;
+  deferred_cache_ = async_passes_;
+  renderer_->set_light_cache_deferred(deferred_cache_);
 }
 
 ViewerRender::~ViewerRender() {
@@ -86,6 +88,7 @@ bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interactin
     pending_tree_.reset();
     try {
       renderer_->set_octree(*tree);  // resets accumulation; all or nothing
+      tree_ = tree;
       tree_has_coverage_ = !tree->coverage.empty();
       samples_done_ = renderer_->samples_done();
       image_dirty_ = false;  // the shown image stays until the first pass of the new octree
@@ -95,6 +98,7 @@ bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interactin
     }
   }
   apply_inputs(s, fw, fh);
+  if (deferred_cache_) update_light_cache();
   // The samples of a pass that ran on the worker, or a new exposure.
   refresh_image(s.exposure);
   // A reduced (moving) image gets one sample: it is a preview, replaced at full size once the
@@ -120,6 +124,7 @@ void ViewerRender::refresh_image(float exposure) {
   shown_exposure_ = exposure;
   shown_camera_ = applied_.camera;
   shown_spp_ = samples_done_;
+  shown_with_shadow_rays_ = deferred_cache_ && renderer_->light_cache_wanted();
   image_ready_ = true;
 }
 
@@ -151,6 +156,37 @@ void ViewerRender::apply_inputs(const ViewSettings& s, int fw, int fh) {
     image_dirty_ = false;
     samples_done_ = renderer_->samples_done();
   }
+}
+
+void ViewerRender::update_light_cache() {
+  if (std::optional<LightCacheResult> r = light_cache_thread_.poll()) {
+    cache_asked_ = false;
+    if (!r->error.empty()) {
+      octree_error_ = "light cache: " + r->error + "; rendering with shadow rays";
+    } else if (r->tree == tree_ && r->seed == applied_.frame.seed &&
+               renderer_->set_light_cache(r->cache, r->scene, r->report, r->seconds)) {
+      samples_done_ = renderer_->samples_done();  // a new accumulation with the cache
+      image_dirty_ = false;
+      light_cache_seconds_ = r->seconds;
+    }
+  }
+  if (!renderer_->light_cache_wanted() || !tree_) {
+    if (cache_asked_ && !renderer_->light_cache_wanted()) {
+      light_cache_thread_.cancel();  // the frame no longer reads a cache (shadow rays, an AOV)
+      cache_asked_ = false;
+    }
+    return;
+  }
+  // Ask once per octree, cache-relevant scene and seed; a newer request cancels the running one.
+  const bool same_request = cache_asked_ && cache_asked_tree_ == tree_ &&
+                            same_light_cache(cache_asked_scene_, applied_.scene) &&
+                            cache_asked_seed_ == applied_.frame.seed;
+  if (same_request) return;
+  light_cache_thread_.start(LightCacheRequest{tree_, applied_.scene, applied_.frame.seed});
+  cache_asked_ = true;
+  cache_asked_tree_ = tree_;
+  cache_asked_scene_ = applied_.scene;
+  cache_asked_seed_ = applied_.frame.seed;
 }
 
 void ViewerRender::start_pass(uint32_t target_spp) {

@@ -17,6 +17,7 @@
 #include "app/viewer/display_surface.h"
 #include "app/viewer/image_pass.h"
 #include "app/viewer_core/frame_scheduler.h"
+#include "app/viewer_core/light_cache_thread.h"
 #include "app/viewer_core/render_inputs.h"
 #include "app/viewer_core/view_settings.h"
 #include "app/viewer_core/viewer_model.h"
@@ -53,8 +54,15 @@ class ViewerRender final : public OctreeSink {
   // none. The renderer kept the octree before it, which goes on rendering.
   std::string take_octree_error() { return std::exchange(octree_error_, std::string()); }
 
+  // The light cache being made off the frame loop (CPU backend), for the status line.
+  WaitStatus wait_status() const { return light_cache_thread_.status(); }
+  bool making_light_cache() const { return light_cache_thread_.busy(); }
+
   uint32_t samples_done() const { return samples_done_; }
   uint32_t shown_spp() const { return shown_spp_; }  // samples per pixel of the shown image
+  // The shown image reads the light cache's scene but was lit by shadow rays (the cache was
+  // still being made).
+  bool shown_with_shadow_rays() const { return shown_with_shadow_rays_; }
   double samples_per_second() const { return scheduler_.samples_per_second(); }
   // The renderer, display and pass figures of the panel.
   void fill_panel(PanelInfo& p, int fb_width, int fb_height) const;
@@ -66,6 +74,9 @@ class ViewerRender final : public OctreeSink {
     return has_octree_ && !settings.paused && samples_done_ < settings.target_spp;
   }
   void apply_inputs(const ViewSettings& settings, int fb_width, int fb_height);
+  // Takes a finished light cache (when it still fits the octree and scene) and asks for the one
+  // the frame needs; no pass in flight.
+  void update_light_cache();
   void start_pass(uint32_t target_spp);
   void finish_pass();
   // Tone-maps into the surface when samples were added or the exposure changed.
@@ -88,6 +99,7 @@ class ViewerRender final : public OctreeSink {
   bool has_octree_ = false;
   bool tree_has_coverage_ = false;              // the octree in the renderer has per-leaf coverage
   std::shared_ptr<const Octree> pending_tree_;  // shown from the next point without a pass
+  std::shared_ptr<const Octree> tree_;          // the octree in the renderer (host copy)
   std::string octree_error_;
   RenderInputs applied_;  // what the renderer was last given (set_frame)
   bool have_applied_ = false;
@@ -96,6 +108,7 @@ class ViewerRender final : public OctreeSink {
   float shown_exposure_ = 0.0f;
   Camera shown_camera_;     // the camera of the image on the surface (for the overlay)
   uint32_t shown_spp_ = 0;  // its samples per pixel (screenshot names)
+  bool shown_with_shadow_rays_ = false;
 
   // CPU passes run on a worker (one in flight) so that the window stays responsive while a pass
   // takes longer than a frame; the renderer is touched only when none is in flight. CUDA passes
@@ -111,6 +124,15 @@ class ViewerRender final : public OctreeSink {
   uint32_t samples_done_ = 0;
   double last_pass_ms_ = 0.0;
   double light_cache_seconds_ = 0.0;
+
+  // CPU backend: the light cache is made on its own thread while the passes go on with shadow
+  // rays (the same expectation); CUDA builds it inside the pass (milliseconds).
+  bool deferred_cache_ = false;
+  LightCacheThread light_cache_thread_;
+  std::shared_ptr<const Octree> cache_asked_tree_;  // the latest request's octree and scene
+  Scene cache_asked_scene_;
+  uint32_t cache_asked_seed_ = 0;
+  bool cache_asked_ = false;
 
   // Reduced resolution while the camera or a slider moves.
   Clock::time_point motion_until_{};

@@ -7,12 +7,13 @@
 
 namespace oc {
 
-std::string screenshot_file_name(std::time_t when, uint32_t spp) {
+std::string screenshot_file_name(std::time_t when, uint32_t spp, const std::string& note) {
   std::tm local{};
   localtime_r(&when, &local);
   char stamp[32];
   std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", &local);
-  return std::string("octocloud-") + stamp + "-" + std::to_string(spp) + "spp.png";
+  return std::string("octocloud-") + stamp + "-" + std::to_string(spp) + "spp" +
+         (note.empty() ? "" : "-" + note) + ".png";
 }
 
 std::string unique_screenshot_path(const std::string& dir, const std::string& name) {

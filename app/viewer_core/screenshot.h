@@ -12,7 +12,9 @@
 namespace oc {
 
 // octocloud-YYYYmmdd-HHMMSS-<spp>spp.png, local time.
-std::string screenshot_file_name(std::time_t when, uint32_t spp);
+// note: appended after the spp when not empty ("shadow-rays": lit by shadow rays while the light
+// cache was being made).
+std::string screenshot_file_name(std::time_t when, uint32_t spp, const std::string& note = "");
 // dir / name, or dir / name-2.png, -3 ... when that file exists already (two screenshots in the
 // same second at the same spp). An empty dir is the current folder.
 std::string unique_screenshot_path(const std::string& dir, const std::string& name);

@@ -94,6 +94,13 @@ ViewerModel::Change ViewerModel::poll(ViewSettings& settings, OctreeSink& sink) 
   return r->loaded_mesh ? Change::Model : Change::Octree;
 }
 
+WaitStatus ViewerModel::wait_status() const {
+  if (!builder_.busy()) return WaitStatus{};
+  const std::string stage = builder_.stage();
+  return WaitStatus{stage.empty() ? std::string("building octree") : stage,
+                    stage == "queued" || stage == "starting" ? -1.0f : builder_.progress()};
+}
+
 void ViewerModel::fill_panel(PanelInfo& p, const ViewSettings& settings) const {
   p.model = model_path();
   p.tree = tree_info_;

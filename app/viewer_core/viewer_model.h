@@ -9,6 +9,7 @@
 
 #include "app/viewer_core/octree_builder_thread.h"
 #include "app/viewer_core/view_settings.h"
+#include "app/viewer_core/wait_status.h"
 #include "app/viewer_core/wireframe_boxes.h"
 
 namespace oc {
@@ -50,6 +51,8 @@ class ViewerModel {
   bool start_pending() const { return start_pending_; }
   const std::string& start_error() const { return start_error_; }
   bool building() const { return builder_.busy(); }
+  // The running load or build and its progress, for the status line (idle: inactive).
+  WaitStatus wait_status() const;
   // The octree, build, budget and wireframe figures of the panel.
   void fill_panel(PanelInfo& p, const ViewSettings& settings) const;
 

@@ -22,7 +22,7 @@ if(NOT OC_XVFB_RUN OR NOT OC_XDOTOOL OR NOT Python3_Interpreter_FOUND)
                  "python3: ${Python3_EXECUTABLE})")
   return()
 endif()
-foreach(part frames interactive errors)
+foreach(part frames interactive wait errors)
   add_test(NAME gui.viewer.${part}
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/viewer_test.sh ${part} $<TARGET_FILE:octocloud>
                    ${Python3_EXECUTABLE})

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # GUI test of `octocloud view` under Xvfb (Mesa llvmpipe), CPU backend, bundled bunny, 480x360.
-#   viewer_test.sh frames|interactive|errors OCTOCLOUD [PYTHON]
+#   viewer_test.sh frames|interactive|wait|errors OCTOCLOUD [PYTHON]
 # frames:      --frames N --screenshot: right size, shows the cloud (varied, unlike a view with the
 #              model out of sight), equal to `octocloud render` at the same settings, panel option.
 # interactive: xdotool as a person: P screenshots into --screenshot-dir, a left drag changes the
@@ -8,6 +8,9 @@
 #              exactly, wheel and right drag move the camera, R gives the start image back exactly,
 #              F frames, Space pauses and resumes, a resize (down to 1x1 and back) keeps rendering
 #              at the new size, Esc quits with status 0.
+# wait:        while a long light cache is being made (the exact cache, 4096 samples a leaf), the
+#              image shows (lit by shadow rays, marked in the screenshot name), an orbit changes
+#              it within a second, and Esc quits at once (the build is cancelled).
 # errors:      no DISPLAY, unwritable screenshot, missing model, over-budget resolution: one clear
 #              message and exit status 1, never a crash.
 set -u
@@ -105,7 +108,9 @@ interactive_inner() {
       done
       f=$(ls -t "$shots"/octocloud-*.png 2>/dev/null | head -1)
       if [ -z "$f" ]; then fail "P wrote no octocloud-*.png into --screenshot-dir"; return; fi
-      if [[ "$f" == *-2spp*.png ]]; then cp "$f" "$work/$name.png"; return; fi
+      # A finished image with the light cache (not "-2spp-shadow-rays.png", the provisional image
+      # while the cache is being made).
+      if [[ "$f" == *-2spp.png || "$f" == *-2spp-[0-9]*.png ]]; then cp "$f" "$work/$name.png"; return; fi
       sleep 0.3
     done
     fail "no finished image for $name"
@@ -181,6 +186,80 @@ interactive_inner() {
   echo "screenshots: $(ls "$shots" | wc -l)"
 }
 
+# ---- wait: an orbit while a long light cache is being made shows within a second --------------
+# The exact cache with 4096 samples a leaf (tens of seconds on 2 cores) stands for any long
+# build: the viewer renders with shadow rays meanwhile, so the camera follows at once.
+wait_inner() {
+  local shots="$work/shots"
+  mkdir -p "$shots"
+  "$bin" view --backend cpu --size 480x360 --spp 64 --light-cache-method exact --light-cache-samples 4096 \
+    --screenshot-dir "$shots" > out.txt 2> err.txt &
+  local pid=$!
+  local wid
+  wid=$(timeout 30 xdotool search --sync --onlyvisible --name '^octocloud' | head -1)
+  if [ -z "$wid" ]; then
+    fail "no viewer window"
+    kill "$pid"
+    return
+  fi
+  xdotool windowfocus --sync "$wid"
+  xdotool mousemove --window "$wid" 420 200
+  local n=0
+  # Presses P and waits (at most 2 s) for the screenshot; prints its path.
+  grab() {
+    n=$((n + 1))
+    xdotool key p
+    local f
+    for _ in $(seq 1 200); do
+      f=$(ls "$shots"/octocloud-*.png 2>/dev/null | wc -l)
+      [ "$f" -ge "$n" ] && break
+      sleep 0.01
+    done
+    ls -t "$shots"/octocloud-*.png 2>/dev/null | head -1
+  }
+  # Wait for a first image of the model (any spp, lit by shadow rays while the cache is made).
+  local first=""
+  for _ in $(seq 1 60); do
+    first=$(grab)
+    [ -n "$first" ] && $png varied "$first" > /dev/null 2>&1 && break
+    sleep 0.2
+  done
+  [ -n "$first" ] || { fail "no screenshot"; kill "$pid"; return; }
+  cp "$first" before.png
+  [[ "$first" == *-shadow-rays*.png ]] || fail "the first image is not marked as lit by shadow rays ($first): was the cache not being made?"
+  # Orbit: a left drag over the image.
+  xdotool mousemove --window "$wid" 380 200 mousedown 1
+  for i in $(seq 1 10); do xdotool mousemove --window "$wid" $((380 + 8 * i)) $((200 + 2 * i)); sleep 0.02; done
+  xdotool mouseup 1
+  local t0 t1 f changed=""
+  t0=$(date +%s.%N)
+  while :; do
+    f=$(grab)
+    t1=$(date +%s.%N)
+    if [ -n "$f" ] && $png differ before.png "$f" 0.05 > /dev/null 2>&1; then changed=$f; break; fi
+    $py -c "import sys; sys.exit(0 if $t1 - $t0 < 1.0 else 1)" || break
+  done
+  local dt
+  dt=$($py -c "print(f'{$t1 - $t0:.3f}')")
+  if [ -n "$changed" ]; then
+    echo "the orbit showed after ${dt} s ($changed)"
+    $py -c "import sys; sys.exit(0 if $t1 - $t0 < 1.0 else 1)" || fail "the orbit took ${dt} s to show"
+    [[ "$changed" == *-shadow-rays*.png ]] || fail "the cache was done before the orbit showed: the test did not test a wait"
+  else
+    fail "the orbit did not change the image within 1 s (${dt} s)"
+  fi
+  xdotool key Escape
+  for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "$pid" 2>/dev/null; then
+    fail "Esc did not quit while the light cache was being made"
+    kill "$pid"
+  fi
+  wait "$pid"
+  local rc=$?
+  [ $rc -eq 0 ] || fail "viewer exited with $rc after Esc"
+  cat err.txt
+}
+
 errors_part() {
   # No display: one line pointing to `octocloud render`, status 1.
   env -u DISPLAY -u WAYLAND_DISPLAY "$bin" view "${common[@]}" > out.txt 2> err.txt
@@ -216,8 +295,12 @@ case $part in
     xvfb bash "$here/$(basename "$0")" interactive-inner "$bin" "$py"
     exit $? ;;
   interactive-inner) interactive_inner ;;
+  wait)
+    xvfb bash "$here/$(basename "$0")" wait-inner "$bin" "$py"
+    exit $? ;;
+  wait-inner) wait_inner ;;
   errors) errors_part ;;
-  *) echo "usage: $0 frames|interactive|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
+  *) echo "usage: $0 frames|interactive|wait|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
 esac
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"

@@ -1,0 +1,107 @@
+#include "app/viewer_core/light_cache_thread.h"
+
+#include <chrono>
+#include <exception>
+#include <new>
+
+#include "render/light_cache_host.h"
+
+namespace oc {
+
+LightCacheThread::LightCacheThread() : worker_([this] { run(); }) {}
+
+LightCacheThread::~LightCacheThread() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    quit_ = true;
+    pending_.reset();
+    cancel_ = true;
+  }
+  wake_.notify_all();
+  worker_.join();
+}
+
+uint64_t LightCacheThread::start(LightCacheRequest request) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  pending_ = std::move(request);
+  pending_id_ = ++latest_id_;
+  done_.reset();
+  cancel_ = true;  // the running build (if any) gives up at its next step
+  wake_.notify_all();
+  return pending_id_;
+}
+
+void LightCacheThread::cancel() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  pending_.reset();
+  ++latest_id_;  // a result still on its way belongs to no request
+  done_.reset();
+  cancel_ = true;
+}
+
+std::optional<LightCacheResult> LightCacheThread::poll() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!done_ || done_->id != latest_id_) return std::nullopt;
+  std::optional<LightCacheResult> r = std::move(done_);
+  done_.reset();
+  return r;
+}
+
+bool LightCacheThread::busy() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return pending_.has_value() || (running_ && pending_id_ == latest_id_) ||
+         (done_ && done_->id == latest_id_);
+}
+
+WaitStatus LightCacheThread::status() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (pending_ || (running_ && pending_id_ == latest_id_))
+    return WaitStatus{"making the light cache", pending_ ? 0.0f : progress_.load()};
+  return WaitStatus{};
+}
+
+void LightCacheThread::run() {
+  for (;;) {
+    LightCacheRequest request;
+    uint64_t id = 0;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return quit_ || pending_.has_value(); });
+      if (quit_) return;
+      request = std::move(*pending_);
+      pending_.reset();
+      id = pending_id_;
+      cancel_ = false;  // under the lock: a start() after this point cancels this request
+      running_ = true;
+      progress_ = 0.0f;
+    }
+    LightCacheResult result;
+    result.id = id;
+    result.tree = request.tree;
+    result.scene = request.scene;
+    result.seed = request.seed;
+    bool finished = true;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      LightCacheControl ctl;
+      ctl.cancel = &cancel_;
+      ctl.progress = [this](float f) { progress_ = f; };
+      std::optional<std::vector<float>> cache = compute_light_cache_on_cpu(
+          *request.tree, request.scene, request.seed, ctl, result.report);
+      if (cache)
+        result.cache = std::move(*cache);
+      else
+        finished = false;  // cancelled: a newer request (or none) supersedes it
+    } catch (const std::bad_alloc&) {
+      result.error = "out of memory while making the light cache";
+    } catch (const std::exception& e) {
+      result.error = e.what();
+    }
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::lock_guard<std::mutex> lock(mutex_);
+    running_ = false;
+    if (finished && id == latest_id_) done_ = std::move(result);
+  }
+}
+
+}  // namespace oc

@@ -1,0 +1,22 @@
+// The light cache computed off the renderer, on the calling thread with the CPU kernels (TBB):
+// the viewer's builder thread makes the next cache while the renderer keeps drawing (it renders
+// with shadow rays meanwhile, render/renderer.h). The same kernels and the same numbers as the
+// renderer's own build for the same octree, scene and seed. Host memory.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "octree/octree.h"
+#include "render/light_cache_build.h"
+#include "render/scene.h"
+
+namespace oc {
+
+// One float per leaf (units 1 / world length^2), or nothing when ctl's cancel flag was raised.
+std::optional<std::vector<float>> compute_light_cache_on_cpu(const Octree& tree, const Scene& scene,
+                                                             uint32_t seed,
+                                                             const LightCacheControl& ctl,
+                                                             LightCacheReport& report);
+
+}  // namespace oc
