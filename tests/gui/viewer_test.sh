@@ -192,7 +192,9 @@ interactive_inner() {
 wait_inner() {
   local shots="$work/shots"
   mkdir -p "$shots"
-  "$bin" view --backend cpu --size 480x360 --spp 64 --light-cache-method exact --light-cache-samples 4096 \
+  # One sample per pixel: the images compared have the same spp and seed, so only the camera
+  # can make them differ.
+  "$bin" view --backend cpu --size 480x360 --spp 1 --light-cache-method exact --light-cache-samples 4096 \
     --screenshot-dir "$shots" > out.txt 2> err.txt &
   local pid=$!
   local wid
@@ -221,7 +223,7 @@ wait_inner() {
   local first=""
   for _ in $(seq 1 60); do
     first=$(grab)
-    [ -n "$first" ] && $png varied "$first" > /dev/null 2>&1 && break
+    [[ "$first" == *-1spp* ]] && $png varied "$first" > /dev/null 2>&1 && break
     sleep 0.2
   done
   [ -n "$first" ] || { fail "no screenshot"; kill "$pid"; return; }
@@ -236,7 +238,10 @@ wait_inner() {
   while :; do
     f=$(grab)
     t1=$(date +%s.%N)
-    if [ -n "$f" ] && $png differ before.png "$f" 0.05 > /dev/null 2>&1; then changed=$f; break; fi
+    if [[ "$f" == *-1spp-shadow-rays*.png ]] && $png differ before.png "$f" 0.05 > /dev/null 2>&1; then
+      changed=$f
+      break
+    fi
     $py -c "import sys; sys.exit(0 if $t1 - $t0 < 1.0 else 1)" || break
   done
   local dt
