@@ -76,7 +76,7 @@ oc_layer(oc_octree octree SOURCES octree/bricks.cpp octree/build.cpp octree/cove
          DEPS oc_mesh LINK TBB::tbb)
 # Scene, camera, integrators, the renderer interface and the CPU backend.
 oc_layer(oc_render render SOURCES render/camera.cpp render/cpu_renderer.cpp render/film.cpp
-         render/light_cache_host.cpp render/light_sweep_plan.cpp render/renderer.cpp
+         render/light_cache_host.cpp render/renderer.cpp
          render/scene.cpp
          DEPS oc_octree LINK TBB::tbb)
 

@@ -12,7 +12,6 @@ namespace oc {
 struct RenderFlags {
   std::string scene, model, fill, eye, target, up, size, backend, light_cache, aov, out, stats;
   std::string medium, albedo, density;  // the physical medium's flags
-  std::string light_cache_method;       // sweep | exact
   long long light_cache_samples = 0;
   CLI::Option* o_lcs = nullptr;
   double res = 0, alpha = 0, threshold = 0, fov = 0, max_octree_mb = 0, exposure = 0;

@@ -67,9 +67,6 @@ void add_render_flags(CLI::App& cmd, RenderFlags& f) {
   cmd.add_option("--backend", f.backend, "cpu | cuda | auto (default auto)");
   cmd.add_option("--light-cache", f.light_cache,
                  "on | off: per-leaf light cache or shadow rays per voxel");
-  cmd.add_option("--light-cache-method", f.light_cache_method,
-                 "exact | sweep: one shadow ray per leaf and light sample (default), or the "
-                 "experimental sweep through the leaves' box (biased)");
   f.o_lcs = cmd.add_option("--light-cache-samples", f.light_cache_samples,
                            "light-sphere samples the cache averages per leaf (default 64)");
   cmd.add_option("--aov", f.aov, "beauty | transmittance | count | optical-depth");
@@ -159,9 +156,6 @@ RenderJob make_job(const RenderFlags& f, const std::string& default_scene) {
     else
       throw Error("--light-cache expects on or off, got '" + f.light_cache + "'");
   }
-  if (!f.light_cache_method.empty())
-    job.scene.light_cache_method =
-        parse_enum(kLightCacheMethodNames, f.light_cache_method, "--light-cache-method");
   if (f.o_lcs && f.o_lcs->count()) {
     if (f.light_cache_samples < 1 || f.light_cache_samples > 1048576)
       throw Error("--light-cache-samples must be in [1, 1048576]");

@@ -109,21 +109,13 @@ int run_render(const RenderFlags& f) {
 
   std::cerr << note << "\n";  // after the input is known good: an error stays one line
   // The exact light cache costs leaves x samples shadow traversals up front; shadow rays cost
-  // about one traversal per voxel a path passes (~10 a path) per sample. The sweep costs box cells
-  // x samples updates, each about 1/50 of a shadow traversal (BENCHMARKS.md, "Light cache").
-  // Where the cache would cost more than the whole render's shadow rays (a fine resolution, a
-  // small image), shadow rays give the same expectation for less: used unless --light-cache on
-  // insists.
+  // about one traversal per voxel a path passes (~10 a path) per sample. Where the cache would cost
+  // more than the whole render's shadow rays (a fine resolution, a small image), shadow rays give
+  // the same expectation for less: used unless --light-cache on insists.
   std::string estimator_reason = "as asked";
-  const LightSweepIndex sweep_index =
-      reads_light_cache(job.scene) ? make_light_sweep_index(tree.leaf_codes) : LightSweepIndex{};
-  const double box_cells =
-      double(sweep_index.n[0]) * double(sweep_index.n[1]) * double(sweep_index.n[2]);
   if (reads_light_cache(job.scene)) {
-    const double k = double(std::max<uint32_t>(1, job.scene.light_cache_samples));
-    const double cache_cost = job.scene.light_cache_method == LightCacheMethod::Sweep
-                                  ? box_cells * k / 50.0
-                                  : double(tree.header.leaf_count) * k;
+    const double cache_cost =
+        double(tree.header.leaf_count) * std::max<uint32_t>(1, job.scene.light_cache_samples);
     const double shadow_cost = double(job.frame.width) * job.frame.height * job.spp * 10.0;
     if (cache_cost > shadow_cost && !job.light_cache_forced) {
       job.scene.estimator = LightEstimator::ShadowRays;
@@ -136,11 +128,9 @@ int run_render(const RenderFlags& f) {
     }
   }
   if (reads_light_cache(job.scene)) {
-    // The cache: a float per leaf; the sweep's index (12 bytes a leaf, a bit a box cell) and two
-    // layers per light sample, or the exact cache's float per leaf per chunk of samples.
-    const double cache_bytes =
-        double(tree.header.leaf_count) * 16.0 + box_cells / 8.0 +
-        LightCacheBuilder<CpuDevice>::scratch_bytes(tree.header, sweep_index, job.scene);
+    // The cache: a float per leaf and, while it is built, one per leaf per chunk of samples.
+    const double cache_bytes = double(tree.header.leaf_count) * 4.0 +
+                               LightCacheBuilder<CpuDevice>::scratch_bytes(tree.header, job.scene);
     const uint32_t samples = std::max<uint32_t>(1, job.scene.light_cache_samples);
     const double used = double(mesh_bytes(mesh)) + double(tree.bytes()) +
                         double(tree.coverage_bytes()) + double(frame_bytes(job));
@@ -198,10 +188,6 @@ int run_render(const RenderFlags& f) {
       s["light_estimator"] = enum_name(kEstimatorNames, job.scene.estimator);
       s["light_estimator_reason"] = estimator_reason;
       s["light_cache_seconds"] = renderer->stats().light_cache_seconds;
-      s["light_cache_method"] =
-          enum_name(kLightCacheMethodNames, renderer->stats().light_cache_builds > 0
-                                                ? renderer->stats().light_cache_method
-                                                : job.scene.light_cache_method);
       s["max_memory_mb"] = job.max_memory_mb;
       s["alpha"] = job.scene.alpha;
       s["threshold"] = job.scene.threshold;

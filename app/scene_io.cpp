@@ -160,8 +160,8 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
     if (j.contains("cloud")) {
       const json& c = j["cloud"];
       check_keys(c, "cloud.",
-                 {"alpha", "albedo", "threshold", "estimator", "light_cache_samples",
-                  "light_cache_method", "model", "sigma_t", "g", "density", "max_volume_bounces"});
+                 {"alpha", "albedo", "threshold", "estimator", "light_cache_samples", "model",
+                  "sigma_t", "g", "density", "max_volume_bounces"});
       if (c.contains("model"))
         job.scene.model =
             parse_enum(kCloudModelNames, string_of(c["model"], "cloud.model"), "cloud.model");
@@ -183,10 +183,6 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
       if (c.contains("light_cache_samples"))
         job.scene.light_cache_samples =
             count_of(c["light_cache_samples"], "cloud.light_cache_samples", 1, 1048576);
-      if (c.contains("light_cache_method"))
-        job.scene.light_cache_method = parse_enum(
-            kLightCacheMethodNames, string_of(c["light_cache_method"], "cloud.light_cache_method"),
-            "cloud.light_cache_method");
     }
     if (j.contains("ground")) {
       const json& g = j["ground"];

@@ -1,7 +1,6 @@
 // Light-cache build time and error (BENCHMARKS.md, "Light cache"): for a scene's model at each
-// resolution and fill, the cache built by the sweep and by the exact method (K light samples per
-// leaf each), timed on the chosen backend, against the exact cache with --ref-samples (the
-// reference). Errors: relMSE of the cache values,
+// resolution and fill, the exact cache of K light samples per leaf, timed on the chosen backend,
+// against the exact cache with --ref-samples (the reference). Errors: relMSE of the cache values,
 //   sum over leaves (c - ref)^2 / (ref^2 + (0.1 mean(ref))^2) / leaves,
 // and relMSE (docs/method.md, section 6) of an image rendered with the cache estimator at --spp
 // against the same image (same seed, same pixel samples) rendered with the reference cache, so
@@ -10,7 +9,7 @@
 //   oc_light_cache_bench [--backend cpu|cuda] [--scene FILE] [--model FILE]
 //                        [--res 0.02,0.01,0.004] [--fill shell,solid] [--samples 64]
 //                        [--ref-samples 4096] [--size 320x240] [--spp 4] [--repeats 3]
-//                        [--methods sweep,exact] [--json OUT]
+//                        [--json OUT]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -58,14 +57,12 @@ double cache_relmse(const std::vector<float>& c, const std::vector<float>& ref) 
 struct Built {
   std::vector<float> cache, image;
   double seconds = 0.0;  // best of the repeats
-  LightCacheMethod method = LightCacheMethod::Exact;
 };
 
-Built build_and_render(Renderer& r, const RenderJob& job, LightCacheMethod method, uint32_t samples,
-                       uint32_t spp, int repeats) {
+Built build_and_render(Renderer& r, const RenderJob& job, uint32_t samples, uint32_t spp,
+                       int repeats) {
   Scene scene = job.scene;
   scene.estimator = LightEstimator::LightCache;
-  scene.light_cache_method = method;
   scene.light_cache_samples = samples;
   Built b;
   b.seconds = 1e30;
@@ -78,7 +75,6 @@ Built build_and_render(Renderer& r, const RenderJob& job, LightCacheMethod metho
     r.prepare_light_cache();
     b.seconds = std::min(b.seconds, r.stats().light_cache_seconds);
   }
-  b.method = r.stats().light_cache_method;
   r.read_light_cache(b.cache);
   if (spp > 0) {
     r.reset();
@@ -93,7 +89,7 @@ Built build_and_render(Renderer& r, const RenderJob& job, LightCacheMethod metho
 int main(int argc, char** argv) {
   try {
     std::string backend = "cpu", scene_path, model, res = "0.02,0.01,0.004", fills = "shell,solid";
-    std::string methods = "sweep,exact", size = "320x240", json_out;
+    std::string size = "320x240", json_out;
     uint32_t samples = 64, ref_samples = 4096, spp = 4;
     int repeats = 3;
     for (int i = 1; i < argc; ++i) {
@@ -122,8 +118,6 @@ int main(int argc, char** argv) {
         spp = uint32_t(std::stoul(next()));
       else if (a == "--repeats")
         repeats = std::stoi(next());
-      else if (a == "--methods")
-        methods = next();
       else if (a == "--json")
         json_out = next();
       else
@@ -157,15 +151,12 @@ int main(int argc, char** argv) {
         // A resolution change in the viewer, to its first image: the octree build, the upload,
         // then the first 1-spp pass, with the cache made first (the renderer's own build, as
         // before) or deferred (shadow rays until the cache arrives, as the CPU viewer does now).
-        for (int mode = 0; mode < 3; ++mode) {
-          const bool deferred = mode == 2;
-          const char* name = mode == 0   ? "exact cache first, as before"
-                             : mode == 1 ? "swept cache first"
-                                         : "deferred cache, shadow rays";
+        for (int mode = 0; mode < 2; ++mode) {
+          const bool deferred = mode == 1;
+          const char* name = deferred ? "deferred cache, shadow rays" : "cache first, as before";
           Scene scene = job.scene;
           scene.estimator = LightEstimator::LightCache;
           scene.light_cache_samples = samples;
-          scene.light_cache_method = mode == 0 ? LightCacheMethod::Exact : LightCacheMethod::Sweep;
           const auto t1 = std::chrono::steady_clock::now();
           r->set_light_cache_deferred(deferred);
           r->set_octree(tree);
@@ -185,32 +176,24 @@ int main(int argc, char** argv) {
         }
         r->set_light_cache_deferred(false);
         r->set_octree(tree);
-        const Built ref = build_and_render(*r, job, LightCacheMethod::Exact, ref_samples, spp, 1);
+        const Built ref = build_and_render(*r, job, ref_samples, spp, 1);
         std::printf("%-5s r=%-6s leaves %8u  reference (exact, K=%u) %.3f s\n", f.c_str(),
                     rs.c_str(), tree.header.leaf_count, ref_samples, ref.seconds);
-        for (const std::string& m : split(methods)) {
-          const LightCacheMethod method = parse_enum(kLightCacheMethodNames, m, "--methods");
-          const Built b = build_and_render(*r, job, method, samples, spp, repeats);
-          const double c_err = cache_relmse(b.cache, ref.cache);
-          const double i_err = spp > 0 ? relative_mse(b.image, ref.image) : 0.0;
-          std::printf(
-              "%-5s r=%-6s %-5s (used %s) K=%-5u %9.4f s  cache relMSE %.3e  image "
-              "relMSE %.3e\n",
-              f.c_str(), rs.c_str(), m.c_str(), enum_name(kLightCacheMethodNames, b.method),
-              samples, b.seconds, c_err, i_err);
-          std::fflush(stdout);
-          rows.push_back({{"fill", f},
-                          {"resolution", o.resolution},
-                          {"leaves", tree.header.leaf_count},
-                          {"method", m},
-                          {"method_used", enum_name(kLightCacheMethodNames, b.method)},
-                          {"samples", samples},
-                          {"seconds", b.seconds},
-                          {"reference_samples", ref_samples},
-                          {"reference_seconds", ref.seconds},
-                          {"cache_relmse", c_err},
-                          {"image_relmse", i_err}});
-        }
+        const Built b = build_and_render(*r, job, samples, spp, repeats);
+        const double c_err = cache_relmse(b.cache, ref.cache);
+        const double i_err = spp > 0 ? relative_mse(b.image, ref.image) : 0.0;
+        std::printf("%-5s r=%-6s exact K=%-5u %9.4f s  cache relMSE %.3e  image relMSE %.3e\n",
+                    f.c_str(), rs.c_str(), samples, b.seconds, c_err, i_err);
+        std::fflush(stdout);
+        rows.push_back({{"fill", f},
+                        {"resolution", o.resolution},
+                        {"leaves", tree.header.leaf_count},
+                        {"samples", samples},
+                        {"seconds", b.seconds},
+                        {"reference_samples", ref_samples},
+                        {"reference_seconds", ref.seconds},
+                        {"cache_relmse", c_err},
+                        {"image_relmse", i_err}});
       }
     }
     if (!json_out.empty()) {

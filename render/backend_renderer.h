@@ -106,8 +106,7 @@ class BackendRenderer final : public Renderer {
     // The physical medium's coverage density, one byte a leaf, when the octree has it.
     typename Device::template Buffer<uint8_t> coverage;
     if (!tree.coverage.empty()) dev_.upload(coverage, tree.coverage, "the leaf coverage");
-    dev_.synchronize();               // no kernel still reads the arrays about to be released
-    cache_builder_.set_octree(tree);  // the light sweep's index (swapped in when it succeeded)
+    dev_.synchronize();  // no kernel still reads the arrays about to be released
     nodes_.swap(nodes);
     bricks_.swap(bricks);
     leaf_codes_.swap(leaf_codes);
@@ -146,7 +145,6 @@ class BackendRenderer final : public Renderer {
     cache_.swap(values);
     cache_valid_ = true;
     stats_.light_cache_seconds = seconds;
-    stats_.light_cache_method = report.method;
     ++stats_.light_cache_builds;
     film_.clear();  // the estimator changes (shadow rays until now): a new accumulation
     return true;
@@ -241,7 +239,6 @@ class BackendRenderer final : public Renderer {
     stats_.light_cache_seconds = dev_.timed([&] {
       cache_builder_.build(p, leaf_codes_.get(), cache_.get(), LightCacheControl{}, report);
     });
-    stats_.light_cache_method = report.method;
     cache_valid_ = true;
     ++stats_.light_cache_builds;
   }

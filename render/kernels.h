@@ -52,9 +52,8 @@ void with_render_pass_kernel(const RenderParams& p, const FilmView& film, uint32
     launch(RenderPassKernel<PassKind::ReportBeauty>{p, film, first, samples});
 }
 
-// The exact per-leaf light cache (Scene::light_cache_method Exact; the sweep is
-// render/light_cache_sweep.h): the mean over light_cache_samples points y on the light's sphere of
-// T(x, y) / |y - x|^2 from the leaf's centre x, i.e. exactly the factor the shadow-ray estimator
+// The exact per-leaf light cache: the mean over light_cache_samples points y on the light's sphere
+// of T(x, y) / |y - x|^2 from the leaf's centre x, i.e. exactly the factor the shadow-ray estimator
 // draws one sample of per voxel (transmittance times the 1/d^2 fall-off). The cached estimator
 // therefore has the same expectation; its only error is the cache's own Monte Carlo error,
 // frozen per leaf, which falls as 1/sqrt(light_cache_samples).

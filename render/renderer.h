@@ -41,7 +41,6 @@ struct RenderStats {
   double last_pass_seconds =
       0.0;  // the last render_pass (CUDA events on the GPU, steady clock on the CPU)
   uint32_t light_cache_builds = 0;  // light caches built since the renderer was made
-  LightCacheMethod light_cache_method = LightCacheMethod::Exact;  // of the last build
 };
 
 struct LightCacheReport;  // render/light_cache_build.h

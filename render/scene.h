@@ -14,10 +14,6 @@ namespace oc {
 enum class SphereMaterial : uint32_t { Glass = 0, Mirror = 1 };
 enum class Aov : uint32_t { Beauty = 0, Transmittance = 1, Count = 2, OpticalDepth = 3 };
 enum class LightEstimator : uint32_t { ShadowRays = 0, LightCache = 1 };
-// How the light cache is computed (docs/method.md, section 3): one shadow ray per leaf and light
-// sample (exact, the default), or swept through the leaves' box layer by layer (experimental:
-// biased, its error measured in BENCHMARKS.md).
-enum class LightCacheMethod : uint32_t { Sweep = 0, Exact = 1 };
 // The cloud's model: the report's (a fixed opacity per leaf crossed) or a physical medium
 // (extinction per unit length, multiple scattering; docs/method.md, section 7).
 enum class CloudModel : uint32_t { Report = 0, Physical = 1 };
@@ -37,8 +33,6 @@ constexpr EnumName<CloudModel> kCloudModelNames[] = {{CloudModel::Report, "repor
                                                      {CloudModel::Physical, "physical"}};
 constexpr EnumName<Density> kDensityNames[] = {{Density::Uniform, "uniform"},
                                                {Density::Coverage, "coverage"}};
-constexpr EnumName<LightCacheMethod> kLightCacheMethodNames[] = {
-    {LightCacheMethod::Sweep, "sweep"}, {LightCacheMethod::Exact, "exact"}};
 constexpr EnumName<LightEstimator> kEstimatorNames[] = {{LightEstimator::ShadowRays, "shadow"},
                                                         {LightEstimator::LightCache, "cache"}};
 
@@ -70,8 +64,7 @@ struct Scene {
   float threshold = 0.0f;
   LightEstimator estimator = LightEstimator::ShadowRays;
   uint32_t light_cache_samples = 64;  // light-sphere samples averaged per leaf by the cache
-  LightCacheMethod light_cache_method = LightCacheMethod::Exact;
-  uint32_t max_bounces = 5;  // surface interactions per path
+  uint32_t max_bounces = 5;           // surface interactions per path
   // The physical medium (model == Physical): extinction sigma_t per world unit in every leaf
   // (times the leaf's coverage with Density::Coverage), single-scattering albedo cloud_albedo,
   // Henyey-Greenstein anisotropy g in (-1, 1), at most max_volume_bounces scattering events per

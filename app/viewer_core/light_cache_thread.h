@@ -1,6 +1,6 @@
 // Makes light caches off the UI thread (one worker std::thread, the CPU kernels through
 // render/light_cache_host.h). A new request cancels the running one (checked between steps of
-// the build: a layer of the sweep, a chunk of the exact cache); only the latest request's result
+// the build: chunks of the cache's light samples); only the latest request's result
 // is delivered. Nothing here touches GL or the renderer. Host memory only.
 #pragma once
 

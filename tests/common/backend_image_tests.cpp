@@ -53,9 +53,6 @@ Small small_bunny(float alpha, LightEstimator est = LightEstimator::LightCache) 
   s.job.frame.height = 48;
   s.job.scene.alpha = alpha;
   s.job.scene.estimator = est;
-  // The committed reference was made with the exact cache (K = 64); the sweep's own tests are
-  // tests/unit/test_light_cache.cpp and, CPU against GPU, tests/gpu/test_gpu.cpp.
-  s.job.scene.light_cache_method = LightCacheMethod::Exact;
   s.tree = build_octree(load_mesh(s.job.model), s.job.build);
   return s;
 }

@@ -237,9 +237,8 @@ TEST(GpuRender, BeautyAgreesFarUnderTheNoise) {
   }
 }
 
-// The light cache on both backends, both methods, shell and solid (issue 11): the same bits per
-// leaf (the sweep's light points come from the host; fixed summation order, no FMA), and the
-// GPU's build time printed beside the CPU's.
+// The exact light cache on both backends, shell and solid (issue 11): the same bits per leaf
+// (fixed summation order, no FMA), and the GPU's build time printed beside the CPU's.
 TEST(GpuRender, LightCacheIdenticalToCpu) {
   REQUIRE_GPU();
   RenderJob job = small_job(Aov::Beauty, LightEstimator::LightCache, true);
@@ -249,28 +248,25 @@ TEST(GpuRender, LightCacheIdenticalToCpu) {
     o.resolution = 0.01;
     o.fill = fill;
     const Octree tree = build_octree(mesh, o);
-    for (LightCacheMethod m : {LightCacheMethod::Sweep, LightCacheMethod::Exact}) {
-      job.scene.light_cache_method = m;
-      auto c = make_cpu_renderer();
-      auto g = make_cuda_renderer();
-      std::vector<float> cc, gc;
-      for (Renderer* r : {c.get(), g.get()}) {
-        r->set_octree(tree);
-        r->set_frame(job.scene, job.camera, job.frame);
-        r->prepare_light_cache();
-      }
-      c->read_light_cache(cc);
-      g->read_light_cache(gc);
-      ASSERT_EQ(cc.size(), tree.header.leaf_count);
-      ASSERT_EQ(gc.size(), cc.size());
-      size_t differ = 0;
-      for (size_t i = 0; i < cc.size(); ++i) differ += cc[i] != gc[i];
-      EXPECT_EQ(differ, 0u) << fill_name(fill) << " " << enum_name(kLightCacheMethodNames, m);
-      EXPECT_EQ(g->stats().light_cache_method, m);
-      std::printf("[ info     ] light cache %s %s, %u leaves: CPU %.4f s, GPU %.4f s\n",
-                  fill_name(fill), enum_name(kLightCacheMethodNames, m), tree.header.leaf_count,
-                  c->stats().light_cache_seconds, g->stats().light_cache_seconds);
+    auto c = make_cpu_renderer();
+    auto g = make_cuda_renderer();
+    std::vector<float> cc, gc;
+    for (Renderer* r : {c.get(), g.get()}) {
+      r->set_octree(tree);
+      r->set_frame(job.scene, job.camera, job.frame);
+      r->prepare_light_cache();
     }
+    c->read_light_cache(cc);
+    g->read_light_cache(gc);
+    ASSERT_EQ(cc.size(), tree.header.leaf_count);
+    ASSERT_EQ(gc.size(), cc.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < cc.size(); ++i) differ += cc[i] != gc[i];
+    EXPECT_EQ(differ, 0u) << fill_name(fill);
+    EXPECT_EQ(g->stats().light_cache_builds, 1u);
+    std::printf("[ info     ] light cache %s, %u leaves: CPU %.4f s, GPU %.4f s\n", fill_name(fill),
+                tree.header.leaf_count, c->stats().light_cache_seconds,
+                g->stats().light_cache_seconds);
   }
 }
 

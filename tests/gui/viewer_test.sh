@@ -194,7 +194,7 @@ wait_inner() {
   mkdir -p "$shots"
   # One sample per pixel: the images compared have the same spp and seed, so only the camera
   # can make them differ.
-  "$bin" view --backend cpu --size 480x360 --spp 1 --light-cache-method exact --light-cache-samples 4096 \
+  "$bin" view --backend cpu --size 480x360 --spp 1 --light-cache-samples 4096 \
     --screenshot-dir "$shots" > out.txt 2> err.txt &
   local pid=$!
   local wid

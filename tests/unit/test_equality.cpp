@@ -32,7 +32,7 @@ TEST(FieldCount, CountsTheFieldsOfAggregates) {
   // The guarded structs themselves (each guard in its .cpp asserts the same numbers).
   static_assert(field_count<Camera>() == 4);
   static_assert(field_count<FrameSettings>() == 5);
-  static_assert(field_count<Scene>() == 25);
+  static_assert(field_count<Scene>() == 24);
   SUCCEED();
 }
 
@@ -65,15 +65,14 @@ TEST(SceneEquality, EveryFieldCountsAndTheCacheReadsOnlyItsOwn) {
   check([](Scene& s) { s.threshold = 0.1f; }, true);
   check([](Scene& s) { s.estimator = LightEstimator::LightCache; }, false);
   check([](Scene& s) { s.light_cache_samples = 128; }, true);
-  check([](Scene& s) { s.light_cache_method = LightCacheMethod::Sweep; }, true);
   check([](Scene& s) { s.max_bounces = 2; }, false);
   check([](Scene& s) { s.model = CloudModel::Physical; }, false);
   check([](Scene& s) { s.sigma_t = 3.0f; }, false);
   check([](Scene& s) { s.g = 0.5f; }, false);
   check([](Scene& s) { s.density = Density::Coverage; }, false);
   check([](Scene& s) { s.max_volume_bounces = 7; }, false);
-  EXPECT_EQ(changed, 25) << "one edit per field, each noticed by operator==";
-  EXPECT_EQ(cache_changed, 11);
+  EXPECT_EQ(changed, 24) << "one edit per field, each noticed by operator==";
+  EXPECT_EQ(cache_changed, 10);
 }
 
 TEST(FileExtension, CaseInsensitiveSuffixes) {

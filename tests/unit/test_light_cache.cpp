@@ -1,6 +1,6 @@
-// The light cache (render/light_cache_sweep.h, render/light_cache_build.h): the sweep against
-// the exact cache, determinism, the renderer's own build against the off-renderer one, the
-// deferred renderer (shadow rays until a cache is installed), cancellation.
+// The light cache (render/light_cache_build.h): the exact cache against a closed form and against
+// a cache of many more samples, determinism, the renderer's own build against the off-renderer one,
+// the deferred renderer (shadow rays until a cache is installed), cancellation.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -14,7 +14,6 @@
 #include "app/viewer_core/light_cache_thread.h"
 #include "octree/build.h"
 #include "render/light_cache_host.h"
-#include "render/light_sweep_plan.h"
 #include "render/renderer.h"
 #include "tests/unit/test_helpers.h"
 
@@ -38,23 +37,23 @@ double cache_relmse(const std::vector<float>& c, const std::vector<float>& ref) 
   return sum / double(c.size());
 }
 
-Scene cache_scene(LightCacheMethod method, uint32_t samples) {
+Scene cache_scene(uint32_t samples) {
   RenderJob job;
   load_scene_file(asset("scenes/bunny.json"), job);
   Scene s = job.scene;
   s.estimator = LightEstimator::LightCache;
-  s.light_cache_method = method;
   s.light_cache_samples = samples;
   return s;
 }
 
-std::vector<float> cache_of(const Octree& t, const Scene& s, uint32_t seed = 1,
-                            LightCacheMethod* used = nullptr) {
+std::vector<float> cache_of(const Octree& t, const Scene& s, uint32_t seed = 1) {
   LightCacheReport report;
   std::optional<std::vector<float>> c =
       compute_light_cache_on_cpu(t, s, seed, LightCacheControl{}, report);
   EXPECT_TRUE(c.has_value());
-  if (used) *used = report.method;
+  EXPECT_NE(report.note.find(std::to_string(s.light_cache_samples) + " light samples"),
+            std::string::npos)
+      << report.note;
   return c ? *c : std::vector<float>();
 }
 
@@ -71,21 +70,18 @@ const Octree& bunny(double r, Fill fill) {
 
 // A solid cube of 8^3 leaves under a light far above its centre, of small radius: every segment
 // to the light runs up its own column (lateral drift < 0.05 cells), so the exact value is
-// (1 - alpha)^(leaves above) / d^2; the sweep's interpolation blends only equal neighbours
-// inside the cube and must match within 1%.
-TEST(LightCacheSweep, SolidCubeUnderALightAboveIsItsColumnCount) {
+// (1 - alpha)^(leaves above) / d^2, and the exact cache must match it within 1%.
+TEST(LightCacheExact, SolidCubeUnderALightAboveIsItsColumnCount) {
   BuildOptions o;
   o.resolution = 1.0 / 8.0;
   o.fill = Fill::Solid;
   const Octree t = build_octree(make_box(Vec3(-0.5f, -0.5f, -0.5f), Vec3(0.5f, 0.5f, 0.5f)), o);
-  Scene s = cache_scene(LightCacheMethod::Sweep, 16);
+  Scene s = cache_scene(16);
   s.ground = false;
   s.sphere = false;
   s.light_position = Vec3(0.0f, 50.0f, 0.0f);
   s.light_radius = 0.01f;
-  LightCacheMethod used = LightCacheMethod::Exact;
-  const std::vector<float> c = cache_of(t, s, 1, &used);
-  EXPECT_EQ(used, LightCacheMethod::Sweep);
+  const std::vector<float> c = cache_of(t, s, 1);
   ASSERT_EQ(c.size(), t.header.leaf_count);
   uint32_t y_max = 0;
   for (uint64_t code : t.leaf_codes) {
@@ -103,44 +99,26 @@ TEST(LightCacheSweep, SolidCubeUnderALightAboveIsItsColumnCount) {
   }
 }
 
-// The experimental sweep's bias on the bunny, against the exact cache of 1024 samples a leaf:
-// measured, and held under the bound this code reaches (relMSE of the cache values 0.3 at
-// r = 0.04; see BENCHMARKS.md, "Light cache"), so that a regression of the sweep shows. The exact
-// cache of K = 64 is far under it (its error is Monte Carlo noise only).
-TEST(LightCacheSweep, BunnyErrorAgainstTheExactCache) {
+// The exact cache of K = 64 samples a leaf on the bunny, against the exact cache of 1024 (another
+// seed): its only error is Monte Carlo noise, small (BENCHMARKS.md, "Light cache") but not zero.
+TEST(LightCacheExact, BunnyErrorAgainstManyMoreSamples) {
   for (Fill fill : {Fill::Shell, Fill::Solid}) {
     const Octree& t = bunny(0.04, fill);
-    const std::vector<float> ref = cache_of(t, cache_scene(LightCacheMethod::Exact, 1024), 7);
-    const std::vector<float> sweep = cache_of(t, cache_scene(LightCacheMethod::Sweep, 64));
-    const std::vector<float> exact64 = cache_of(t, cache_scene(LightCacheMethod::Exact, 64));
-    const double e_sweep = cache_relmse(sweep, ref), e_exact = cache_relmse(exact64, ref);
-    std::printf("[ info     ] r 0.04 %s: sweep relMSE %.3e, exact K=64 relMSE %.3e\n",
-                fill_name(fill), e_sweep, e_exact);
-    EXPECT_LT(e_sweep, 0.5) << fill_name(fill);
+    const std::vector<float> ref = cache_of(t, cache_scene(1024), 7);
+    const std::vector<float> exact64 = cache_of(t, cache_scene(64));
+    const double e_exact = cache_relmse(exact64, ref);
+    std::printf("[ info     ] r 0.04 %s: exact K=64 relMSE %.3e\n", fill_name(fill), e_exact);
     EXPECT_LT(e_exact, 0.01) << fill_name(fill);
     EXPECT_GT(e_exact, 0.0);
   }
 }
 
-TEST(LightCacheSweep, DeterministicAndSeedDependent) {
+TEST(LightCacheExact, DeterministicAndSeedDependent) {
   const Octree& t = bunny(0.04, Fill::Shell);
-  const Scene s = cache_scene(LightCacheMethod::Sweep, 16);
+  const Scene s = cache_scene(16);
   const std::vector<float> a = cache_of(t, s, 3), b = cache_of(t, s, 3), c = cache_of(t, s, 4);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
-}
-
-// A light inside the leaves' box cannot be swept: the exact cache is built, and says so.
-TEST(LightCacheSweep, LightInsideTheBoxFallsBackToExact) {
-  const Octree& t = bunny(0.04, Fill::Shell);
-  Scene s = cache_scene(LightCacheMethod::Sweep, 16);
-  s.light_position = Vec3(0.0f, 0.0f, 0.0f);
-  LightCacheMethod used = LightCacheMethod::Sweep;
-  const std::vector<float> c = cache_of(t, s, 1, &used);
-  EXPECT_EQ(used, LightCacheMethod::Exact);
-  Scene e = s;
-  e.light_cache_method = LightCacheMethod::Exact;
-  EXPECT_EQ(c, cache_of(t, e, 1));
 }
 
 struct Frame {
@@ -148,13 +126,12 @@ struct Frame {
   Octree tree;
 };
 
-Frame small_frame(LightCacheMethod method) {
+Frame small_frame() {
   Frame f;
   load_scene_file(asset("scenes/bunny.json"), f.job);
   f.job.frame.width = 48;
   f.job.frame.height = 36;
   f.job.scene.estimator = LightEstimator::LightCache;
-  f.job.scene.light_cache_method = method;
   f.tree = bunny(0.04, Fill::Shell);
   return f;
 }
@@ -166,24 +143,23 @@ std::vector<float> image(Renderer& r, uint32_t spp) {
   return out;
 }
 
-// The renderer's own build and the off-renderer one give the same bits, for both methods.
+// The renderer's own build (all cores) and the off-renderer one (its own arena of all cores but
+// one) give the same bits.
 TEST(LightCacheRenderer, OwnBuildEqualsOffRendererBuild) {
-  for (LightCacheMethod m : {LightCacheMethod::Sweep, LightCacheMethod::Exact}) {
-    Frame f = small_frame(m);
-    auto r = make_cpu_renderer();
-    r->set_octree(f.tree);
-    r->set_frame(f.job.scene, f.job.camera, f.job.frame);
-    r->prepare_light_cache();
-    std::vector<float> own;
-    r->read_light_cache(own);
-    EXPECT_EQ(own, cache_of(f.tree, f.job.scene, f.job.frame.seed));
-  }
+  Frame f = small_frame();
+  auto r = make_cpu_renderer();
+  r->set_octree(f.tree);
+  r->set_frame(f.job.scene, f.job.camera, f.job.frame);
+  r->prepare_light_cache();
+  std::vector<float> own;
+  r->read_light_cache(own);
+  EXPECT_EQ(own, cache_of(f.tree, f.job.scene, f.job.frame.seed));
 }
 
 // Deferred: the passes render with shadow rays (the very image of the shadow-ray estimator)
 // until a cache is installed; then the very image of the renderer that built it itself.
 TEST(LightCacheRenderer, DeferredRendersShadowRaysUntilTheCacheArrives) {
-  Frame f = small_frame(LightCacheMethod::Sweep);
+  Frame f = small_frame();
   auto deferred = make_cpu_renderer();
   deferred->set_light_cache_deferred(true);
   deferred->set_octree(f.tree);
@@ -222,27 +198,26 @@ TEST(LightCacheCancel, RaisedFlagStopsTheBuildAtOnce) {
   std::atomic<bool> cancel{true};
   LightCacheControl ctl;
   ctl.cancel = &cancel;
-  for (LightCacheMethod m : {LightCacheMethod::Sweep, LightCacheMethod::Exact}) {
-    LightCacheReport report;
-    const Clock::time_point t0 = Clock::now();
-    EXPECT_FALSE(compute_light_cache_on_cpu(t, cache_scene(m, 4096), 1, ctl, report).has_value());
-    EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.0);
-  }
+  LightCacheReport report;
+  const Clock::time_point t0 = Clock::now();
+  EXPECT_FALSE(compute_light_cache_on_cpu(t, cache_scene(4096), 1, ctl, report).has_value());
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.0);
 }
 
 // A long exact build (the bunny at 0.02 solid, 4096 samples a leaf: tens of seconds) is
-// superseded by a short sweep: the sweep's result arrives within seconds, the long one never.
+// superseded by a short one (16 samples a leaf): its result arrives within seconds, the long one
+// never.
 TEST(LightCacheCancel, NewerRequestSupersedesTheRunningOne) {
   auto tree = std::make_shared<const Octree>(bunny(0.02, Fill::Solid));
   LightCacheThread thread;
-  const Scene slow = cache_scene(LightCacheMethod::Exact, 4096);
+  const Scene slow = cache_scene(4096);
   thread.start(LightCacheRequest{tree, slow, 1});
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_TRUE(thread.busy());
   const WaitStatus st = thread.status();
   EXPECT_TRUE(st.active());
   EXPECT_FALSE(st.text().empty());
-  const Scene fast = cache_scene(LightCacheMethod::Sweep, 16);
+  const Scene fast = cache_scene(16);
   const Clock::time_point t0 = Clock::now();
   thread.start(LightCacheRequest{tree, fast, 1});
   std::optional<LightCacheResult> r;
@@ -252,7 +227,7 @@ TEST(LightCacheCancel, NewerRequestSupersedesTheRunningOne) {
   const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
   EXPECT_LT(waited, 5.0);
   EXPECT_TRUE(r->error.empty()) << r->error;
-  EXPECT_EQ(r->report.method, LightCacheMethod::Sweep);
+  EXPECT_NE(r->report.note.find("16 light samples"), std::string::npos) << r->report.note;
   EXPECT_TRUE(same_light_cache(r->scene, fast));
   EXPECT_EQ(r->cache, cache_of(*tree, fast, 1));
   EXPECT_FALSE(thread.busy());
