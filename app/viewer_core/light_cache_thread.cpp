@@ -6,27 +6,7 @@
 
 #include "render/light_cache_host.h"
 
-#ifdef __linux__
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-#endif
-
 namespace oc {
-
-namespace {
-
-// The build is background work: on Linux this thread (it alone: nice is per thread there) runs at
-// the lowest priority, so that the UI thread and the render pass get the cores they ask for and
-// the camera follows at once; the build takes what is left. Elsewhere, or when refused, it keeps
-// the normal priority (the build is then only slower to give way).
-void lower_this_threads_priority() {
-#ifdef __linux__
-  setpriority(PRIO_PROCESS, id_t(syscall(SYS_gettid)), 19);
-#endif
-}
-
-}  // namespace
 
 LightCacheThread::LightCacheThread() : worker_([this] { run(); }) {}
 
@@ -81,7 +61,6 @@ WaitStatus LightCacheThread::status() const {
 }
 
 void LightCacheThread::run() {
-  lower_this_threads_priority();
   for (;;) {
     LightCacheRequest request;
     uint64_t id = 0;
