@@ -15,6 +15,8 @@ struct RenderFlags {
   std::string medium, albedo, density;  // the physical medium's flags
   std::string tile, spp_range;  // render only: one part of a split render (app/render_part.h)
   std::string res;              // --res, read by parse_decimal (strtod), as the viewer does
+  long long light_cache_samples = 0;
+  CLI::Option* o_lcs = nullptr;
   double alpha = 0, threshold = 0, fov = 0, max_octree_mb = 0, exposure = 0;
   double sigma_t = 0, g = 0;
   long long max_volume_bounces = 0;

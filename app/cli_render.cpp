@@ -25,6 +25,8 @@
 #include "app/video_encode.h"
 #include "base/check.h"
 #include "mesh/input_limits.h"
+#include "render/cpu_device.h"
+#include "render/light_cache_build.h"
 
 namespace oc {
 
@@ -200,10 +202,10 @@ int run_render(const RenderFlags& f) {
             << tree.build_seconds << " s (" << built.note << ")\n";
 
   std::cerr << note << "\n";  // after the input is known good: an error stays one line
-  // The light cache costs leaves x samples shadow traversals up front; shadow rays cost about
-  // one traversal per voxel a path passes (~10 a path) per sample. Where the cache would cost
-  // more than the whole render's shadow rays (a fine resolution, a small image), shadow rays
-  // give the same expectation for less: used unless --light-cache on insists.
+  // The exact light cache costs leaves x samples shadow traversals up front; shadow rays cost
+  // about one traversal per voxel a path passes (~10 a path) per sample. Where the cache would cost
+  // more than the whole render's shadow rays (a fine resolution, a small image), shadow rays give
+  // the same expectation for less: used unless --light-cache on insists.
   std::string estimator_reason = "as asked";
   if (reads_light_cache(job.scene)) {
     const double cache_cost =
@@ -220,10 +222,22 @@ int run_render(const RenderFlags& f) {
     }
   }
   if (reads_light_cache(job.scene)) {
-    // The cache: a float per leaf and, while it is built, one per leaf per chunk of samples.
+    // The stratified cache, made at once: a float per leaf (render/light_cache_build.h).
+    const double cache_bytes = double(tree.header.leaf_count) * 4.0 +
+                               LightCacheBuilder<CpuDevice>::scratch_bytes(
+                                   tree.header, job.scene, LightCacheMethod::Stratified, false);
     const uint32_t samples = std::max<uint32_t>(1, job.scene.light_cache_samples);
-    const double cache_bytes =
-        double(tree.header.leaf_count) * 4.0 * (1.0 + double((samples + 63) / 64));
+    // On the CPU a shadow traversal takes about a microsecond a core: a cache of over 2^32 of
+    // them would run for hours (a GPU makes it in seconds). Refused rather than left to seem hung.
+    const double traversals = double(tree.header.leaf_count) * double(samples);
+    if (renderer->backend() == Backend::Cpu && traversals > 4294967296.0) {
+      std::ostringstream m;
+      m << "the light cache (" << tree.header.leaf_count << " leaves x " << samples
+        << " samples = " << traversals << " shadow traversals) would take hours on the CPU "
+        << "(about a microsecond each a core); lower cloud.light_cache_samples, use "
+           "--light-cache off, or --backend cuda";
+      throw Error(m.str());
+    }
     const double used = double(mesh_bytes(mesh)) + double(built.bytes()) +
                         double(built.coverage_bytes()) + double(frame_bytes(job));
     if (used + cache_bytes > job.max_memory_mb * 1048576.0) {

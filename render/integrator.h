@@ -13,6 +13,7 @@
 #include "base/rng.h"
 #include "octree/traversal.h"
 #include "render/camera.h"
+#include "render/light_points.h"
 #include "render/medium.h"
 #include "render/scene.h"
 
@@ -45,12 +46,11 @@ OC_HD OC_INLINE Vec3 leaf_center(const OctreeHeader& h, const uint32_t cell[3]) 
               float(h.root_min.z) + (float(cell[2]) + 0.5f) * r);
 }
 
-// Uniform point on the light's sphere.
+// Uniform point on the light's sphere (the first uniform gives z, the second the azimuth).
 OC_HD OC_INLINE Vec3 sample_light(const Scene& s, Rng& rng) {
-  const float z = 1.0f - 2.0f * rng.uniform();
-  const float rxy = sqrtf(fmaxf(0.0f, 1.0f - z * z));
-  const float phi = 2.0f * kPi * rng.uniform();
-  return s.light_position + Vec3(rxy * cosf(phi), rxy * sinf(phi), z) * s.light_radius;
+  const float u1 = rng.uniform();
+  const float u2 = rng.uniform();
+  return sphere_point(s.light_position, s.light_radius, u1, u2);
 }
 
 // Ray-sphere: nearest t in (tmin, tmax) or -1.
@@ -102,9 +102,12 @@ OC_HD OC_INLINE LeafExtinction leaf_extinction(const RenderParams& p) {
 // The cloud's model is a template parameter (one compiled path per model, so the report's kernel
 // carries none of the physical medium's registers); the functions without it dispatch on
 // p.scene.model.
+// cutoff (the report's model only): a transmittance under it counts as 0, as under the scene's
+// threshold, so that the traversal stops there (the light cache's, render/light_cache_method.h).
 template <CloudModel M>
 OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, const Vec3& x,
-                                                       const Vec3& y, uint32_t skip_leaf) {
+                                                       const Vec3& y, uint32_t skip_leaf,
+                                                       float cutoff = 0.0f) {
   const Scene& s = p.scene;
   const Ray ray{x, y - x};
   if (s.sphere && hit_sphere(s, ray, kRayEpsilon, 1.0f) > 0.0f) return 0.0f;
@@ -115,7 +118,7 @@ OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, co
     traverse(p.tree, ray, 0.0f, 1.0f, v);
     return v.tau < v.tau_stop ? transmittance_of(v.tau) : 0.0f;
   } else {
-    TransmittanceVisitor v{1.0f - s.alpha, s.threshold, skip_leaf};
+    TransmittanceVisitor v{1.0f - s.alpha, fmaxf(s.threshold, cutoff), skip_leaf};
     traverse(p.tree, ray, 0.0f, 1.0f, v);
     return v.transmittance;
   }

@@ -7,6 +7,7 @@
 #include "octree/morton.h"
 #include "render/film.h"
 #include "render/integrator.h"
+#include "render/light_cache_method.h"
 
 namespace oc {
 
@@ -53,8 +54,8 @@ void with_render_pass_kernel(const RenderParams& p, const FilmView& film, uint32
     launch(RenderPassKernel<PassKind::ReportBeauty>{p, film, first, samples});
 }
 
-// Per-leaf light cache: the mean over light_cache_samples points y on the light's sphere of
-// T(x, y) / |y - x|^2 from the leaf's centre x, i.e. exactly the factor the shadow-ray estimator
+// The exact per-leaf light cache: the mean over light_cache_samples points y on the light's sphere
+// of T(x, y) / |y - x|^2 from the leaf's centre x, i.e. exactly the factor the shadow-ray estimator
 // draws one sample of per voxel (transmittance times the 1/d^2 fall-off). The cached estimator
 // therefore has the same expectation; its only error is the cache's own Monte Carlo error,
 // frozen per leaf, which falls as 1/sqrt(light_cache_samples).
@@ -71,7 +72,9 @@ struct LightCachePartialKernel {
   RenderParams params;         // params.light_cache must be null here
   const uint64_t* leaf_codes;  // Morton code per leaf
   float* partial;              // leaves * chunks floats: sum of T / d^2 over the chunk's samples
-  OC_HD void operator()(uint32_t index) const {
+  uint32_t first = 0;          // this launch computes partial[first + i]
+  OC_HD void operator()(uint32_t i) const {
+    const uint32_t index = first + i;
     const uint32_t samples =
         params.scene.light_cache_samples > 0 ? params.scene.light_cache_samples : 1;
     const uint32_t chunks = light_cache_chunks(samples);
@@ -102,6 +105,42 @@ struct LightCacheReduceKernel {
     double sum = 0.0;
     for (uint32_t c = 0; c < chunks; ++c) sum += double(partial[size_t(leaf) * chunks + c]);
     cache[leaf] = float(sum / double(samples));
+  }
+};
+
+// The stratified light cache, one leaf per call: the same mean of T(x, y) / |y - x|^2 over
+// light_cache_samples points y of the light's sphere, the points from render/light_points.h
+// (each uniform, so the same expectation as the shadow-ray estimator; stratified together, so
+// about half the exact cache's error at the same samples: BENCHMARKS.md, "Light cache").
+// Progressive: a call adds the points [k_begin, k_end) to the leaf's running sum (sums, when not
+// null) and writes the mean over the first k_end; the running sum is a double added in point
+// order, so a cache made in steps 1, 4, 16, ..., K has the very bits of one made at once.
+// Traversals stop under kLightCacheCutoff (render/light_cache_method.h).
+struct LightCacheKernel {
+  RenderParams params;         // params.light_cache must be null here
+  const uint64_t* leaf_codes;  // Morton code per leaf
+  double* sums;                // one per leaf: the sum of T / d^2 over points [0, k_begin), or null
+  float* cache;                // one float per leaf, units 1 / world length^2
+  uint32_t first_leaf = 0;     // this launch computes leaves first_leaf + i
+  uint32_t k_begin = 0, k_end = 1;
+  OC_HD void operator()(uint32_t i) const {
+    const uint32_t leaf = first_leaf + i;
+    const Scene& s = params.scene;
+    uint32_t cell[3];
+    morton_decode(leaf_codes[leaf], cell[0], cell[1], cell[2]);
+    const Vec3 x = leaf_center(params.tree.header, cell);
+    Rng rng = Rng::for_sample(params.seed ^ 0x2c1b3c6du, leaf, 0x80000000u);
+    const uint32_t shift1 = rng.next_u32(), shift2 = rng.next_u32();
+    double sum = sums && k_begin > 0 ? sums[leaf] : 0.0;
+    for (uint32_t k = k_begin; k < k_end; ++k) {
+      const Vec3 y = light_point(s.light_position, s.light_radius, k, shift1, shift2);
+      const Vec3 to_light = y - x;
+      const float t =
+          shadow_transmittance_for<CloudModel::Report>(params, x, y, leaf, kLightCacheCutoff);
+      sum += double(t / dot(to_light, to_light));
+    }
+    if (sums) sums[leaf] = sum;
+    cache[leaf] = float(sum / double(k_end));
   }
 };
 

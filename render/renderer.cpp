@@ -30,11 +30,8 @@ BackendMemory backend_memory(const Octree& tree, const Scene& scene, const Frame
              uint64_t(tree.leaf_codes.size()) * sizeof(uint64_t) + uint64_t(tree.coverage.size());
   const uint64_t pixels = uint64_t(frame.width) * uint64_t(frame.band_rows());
   m.film = pixels * (kFilmSlots * sizeof(double) + 4u);
-  if (frame.aov == Aov::Beauty && reads_light_cache(scene)) {
-    const uint32_t samples = scene.light_cache_samples > 0 ? scene.light_cache_samples : 1;
-    m.light_cache =
-        uint64_t(tree.header.leaf_count) * sizeof(float) * (1u + light_cache_chunks(samples));
-  }
+  if (frame.aov == Aov::Beauty && reads_light_cache(scene))
+    m.light_cache = uint64_t(tree.header.leaf_count) * sizeof(float);  // the stratified cache
   return m;
 }
 

@@ -6,12 +6,14 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "base/enum_names.h"
 #include "octree/octree.h"
 #include "render/camera.h"
 #include "render/film.h"
 #include "render/integrator.h"
+#include "render/light_cache_method.h"
 #include "render/scene.h"
 
 namespace oc {
@@ -52,13 +54,14 @@ struct RenderStats {
 // What a render of `tree` at `frame` keeps in the backend's own buffers (device memory on CUDA,
 // host memory on the CPU), bytes, before it is allocated: the octree's upload (the nodes above
 // the bricks, the bricks, the leaf codes, the coverage), the film (4 doubles a pixel of the
-// band) and its tone-map staging (4 bytes a pixel), and the light cache (a float a leaf) with its
-// partial sums (a float a leaf per 64 samples) when the scene reads it.
+// band) and its tone-map staging (4 bytes a pixel), and the (stratified) light cache, a float a
+// leaf, when the scene reads it.
 struct BackendMemory {
   uint64_t octree = 0, film = 0, light_cache = 0;
   uint64_t total() const { return octree + film + light_cache; }
 };
 BackendMemory backend_memory(const Octree& tree, const Scene& scene, const FrameSettings& frame);
+struct LightCacheReport;  // render/light_cache_build.h
 
 class Renderer {
  public:
@@ -90,6 +93,27 @@ class Renderer {
   // Benchmark: traverses every pixel's primary ray (no jitter) `repeats` times, counting loop
   // steps; returns seconds (CUDA events on the GPU) and the total steps.
   virtual double time_primary_traversal(uint32_t repeats, uint64_t& steps) = 0;
+
+  // The light cache built elsewhere (the viewer's builder thread, render/light_cache_host.h):
+  // when deferred, render_pass never builds it, and renders with shadow rays (the same
+  // expectation) while the frame's cache is missing. light_cache_wanted: the frame reads a cache
+  // that is not there. set_light_cache installs one (host memory, a float per leaf) computed for
+  // for_scene and resets accumulation; false (and nothing changes) when it no longer fits the
+  // octree or the frame's scene.
+  virtual void set_light_cache_deferred(bool deferred) = 0;
+  virtual bool light_cache_wanted() const = 0;
+  virtual bool set_light_cache(const std::vector<float>& cache, const Scene& for_scene,
+                               const LightCacheReport& report, double seconds) = 0;
+
+  // How the renderer's own cache builds are made (the stratified cache unless a benchmark or
+  // test asks for the exact reference); a change invalidates the cache.
+  virtual void set_light_cache_method(LightCacheMethod method) = 0;
+  // Builds the frame's light cache now if it reads one and it is missing (as the next pass would;
+  // not when deferred). Benchmarks time it through stats().light_cache_seconds.
+  virtual void prepare_light_cache() = 0;
+  // The light cache in host memory, a float per leaf (units 1 / world length^2); empty when none
+  // is valid.
+  virtual void read_light_cache(std::vector<float>& out) = 0;
 
   uint32_t samples_done() const { return stats().samples; }
 };

@@ -29,9 +29,9 @@ bool operator==(const Scene& a, const Scene& b) {
 
 // The cache holds T(x, y) / |y - x|^2 from each leaf centre to the light's sphere
 // (render/kernels.h): it reads the light's position and radius, the cloud's alpha and threshold,
-// the sphere and the ground as occluders, and its sample count; not the sky, the colours, the
-// light's intensity, the estimator, the bounce counts or the physical medium's fields (a physical
-// render never reads the cache).
+// the sphere and the ground as occluders, its sample count; not the sky, the colours,
+// the light's intensity, the estimator, the bounce counts or the physical medium's fields (a
+// physical render never reads the cache).
 bool same_light_cache(const Scene& a, const Scene& b) {
   return same(a.light_position, b.light_position) && a.light_radius == b.light_radius &&
          a.alpha == b.alpha && a.threshold == b.threshold && a.sphere == b.sphere &&

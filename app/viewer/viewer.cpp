@@ -92,8 +92,8 @@ int ViewerApp::run() {
 void ViewerApp::frame() {
   // Wait for events only when there is nothing to render (no busy loop at the target spp). While
   // a pass runs on the worker, wait about a 60 Hz frame; the worker's end of pass wakes us early.
-  window_.process_events(
-      render_.event_wait(settings_, shot_.pending, model_.building() ? 0.03 : 0.05));
+  window_.process_events(render_.event_wait(
+      settings_, shot_.pending, model_.building() || render_.making_light_cache() ? 0.03 : 0.05));
   const Clock::time_point t0 = Clock::now();
   rendered_this_frame_ = false;
 
@@ -235,7 +235,8 @@ void ViewerApp::capture(const ScreenshotRequest& request, const PixelRect& r, in
   try {
     if (path.empty())
       path = unique_screenshot_path(flags_.screenshot_dir,
-                                    screenshot_file_name(std::time(nullptr), render_.shown_spp()));
+                                    screenshot_file_name(std::time(nullptr), render_.shown_spp(),
+                                                         ".png", render_.shown_cache_note()));
     const std::vector<uint8_t> rgba = read_back_buffer(r.x, fh - r.y - r.h, r.w, r.h);
     save_screenshot(path, rgba, r.w, r.h);
     screenshot_message_ = "saved " + path;
@@ -264,6 +265,7 @@ PanelInfo ViewerApp::panel_info(int fw, int fh) const {
   p.wire_level = wire_range_.level;
   p.ms_per_frame = frame_ms_;
   p.screenshot_message = screenshot_message_;
+  p.background_status = render_.wait_status().text();  // the light cache being made
   p.error = error_;
   handoff_.fill(p.file);
   return p;

@@ -56,6 +56,7 @@ class ViewerApp {
   // Reads the framebuffer's rectangle r (top-left origin) into the request's PNG.
   void capture(const ScreenshotRequest& request, const PixelRect& r, int fb_height);
   PanelInfo panel_info(int fb_width, int fb_height) const;
+  // What the viewer waits for (octree build, light cache), for the line over the image.
 
   RenderJob job_;
   ViewFlags flags_;

@@ -55,6 +55,8 @@ ViewerRender::ViewerRender(const RenderJob& job, bool synchronous)
   const bool cuda = renderer_->backend() == Backend::Cuda;
   scheduler_ = cuda ? FrameScheduler(0.025, 64) : FrameScheduler(0.03, 1);
   async_passes_ = !cuda && !synchronous;
+  deferred_cache_ = async_passes_;
+  renderer_->set_light_cache_deferred(deferred_cache_);
 }
 
 ViewerRender::~ViewerRender() {
@@ -88,6 +90,7 @@ bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interactin
     pending_tree_.reset();
     try {
       renderer_->set_octree(*tree);  // resets accumulation; all or nothing
+      tree_ = tree;
       tree_has_coverage_ = !tree->coverage.empty();
       samples_done_ = renderer_->samples_done();
       image_dirty_ = false;  // the shown image stays until the first pass of the new octree
@@ -97,6 +100,7 @@ bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interactin
     }
   }
   apply_inputs(s, fw, fh);
+  if (deferred_cache_) update_light_cache();
   // The samples of a pass that ran on the worker, or a new exposure.
   refresh_image(s.exposure);
   // A reduced (moving) image gets one sample: it is a preview, replaced at full size once the
@@ -139,6 +143,13 @@ void ViewerRender::refresh_image(float exposure) {
   shown_exposure_ = exposure;
   shown_camera_ = applied_.camera;
   shown_spp_ = samples_done_;
+  shown_cache_note_ = "";
+  if (deferred_cache_ && applied_.frame.aov == Aov::Beauty && reads_light_cache(applied_.scene)) {
+    if (renderer_->light_cache_wanted())
+      shown_cache_note_ = "shadow-rays";
+    else if (cache_samples_ < std::max<uint32_t>(1, applied_.scene.light_cache_samples))
+      shown_cache_note_ = "light-cache-" + std::to_string(cache_samples_);
+  }
   image_ready_ = true;
 }
 
@@ -171,6 +182,43 @@ void ViewerRender::apply_inputs(const ViewSettings& s, int fw, int fh) {
     image_dirty_ = false;
     samples_done_ = renderer_->samples_done();
   }
+}
+
+void ViewerRender::update_light_cache() {
+  if (std::optional<LightCacheResult> r = light_cache_thread_.poll()) {
+    if (r->final) cache_asked_ = false;
+    if (!r->error.empty()) {
+      octree_error_ = "light cache: " + r->error + "; rendering with shadow rays";
+      cache_asked_ = false;
+    } else if (r->tree == tree_ && r->seed == applied_.frame.seed &&
+               renderer_->set_light_cache(r->cache, r->scene, r->report, r->seconds)) {
+      samples_done_ = renderer_->samples_done();  // a new accumulation with the cache
+      image_dirty_ = false;
+      light_cache_seconds_ = r->seconds;
+      cache_samples_ = r->samples;
+    }
+  }
+  // The scene reads no cache (shadow rays, the physical medium): nothing to make. An AOV frame
+  // keeps the beauty's cache (and lets its refinement finish).
+  if (!tree_ || !reads_light_cache(applied_.scene)) {
+    if (cache_asked_) {
+      light_cache_thread_.cancel();
+      cache_asked_ = false;
+    }
+    return;
+  }
+  if (!renderer_->light_cache_wanted()) return;  // a cache is there (its refinement may run)
+  cache_samples_ = 0;
+  // Ask once per octree, cache-relevant scene and seed; a newer request cancels the running one.
+  const bool same_request = cache_asked_ && cache_asked_tree_ == tree_ &&
+                            same_light_cache(cache_asked_scene_, applied_.scene) &&
+                            cache_asked_seed_ == applied_.frame.seed;
+  if (same_request) return;
+  light_cache_thread_.start(LightCacheRequest{tree_, applied_.scene, applied_.frame.seed});
+  cache_asked_ = true;
+  cache_asked_tree_ = tree_;
+  cache_asked_scene_ = applied_.scene;
+  cache_asked_seed_ = applied_.frame.seed;
 }
 
 void ViewerRender::start_pass(uint32_t target_spp) {

@@ -11,8 +11,11 @@
 
 namespace oc {
 
-// octocloud-YYYYmmdd-HHMMSS-<spp>spp.png (or another extension: .pfm, .exr, .json), local time.
-std::string screenshot_file_name(std::time_t when, uint32_t spp, const std::string& ext = ".png");
+// octocloud-YYYYmmdd-HHMMSS-<spp>spp[-<note>].png (or another extension: .pfm, .exr, .json),
+// local time. note: appended after the spp when not empty ("shadow-rays": lit by shadow rays
+// while the light cache was being made).
+std::string screenshot_file_name(std::time_t when, uint32_t spp, const std::string& ext = ".png",
+                                 const std::string& note = "");
 // dir / name, or dir / name-2.png, -3 ... when that file exists already (two screenshots in the
 // same second at the same spp). An empty dir is the current folder.
 std::string unique_screenshot_path(const std::string& dir, const std::string& name);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # GUI test of `octocloud view` under Xvfb (Mesa llvmpipe), CPU backend, bundled bunny, 480x360.
-#   viewer_test.sh frames|interactive|layout|taps|errors OCTOCLOUD [PYTHON]
+#   viewer_test.sh frames|interactive|layout|taps|wait|errors OCTOCLOUD [PYTHON]
 # frames:      --frames N --screenshot: right size, shows the cloud (varied, unlike a view with the
 #              model out of sight), equal to `octocloud render` at the same settings; with the panel
 #              the window is the image plus the docked panel and status line, the image uncovered;
@@ -16,6 +16,10 @@
 #              hides all UI, the collapse button changes the image's width and back.
 # taps:        frames slowed to 400 ms (OC_VIEWER_SLOW_FRAME_MS): a key tapped (pressed and
 #              released) within one frame still takes effect (W, V, P).
+# wait:        while a long light cache is being made (4096 samples a leaf: tens of seconds on
+#              2 cores), the image shows at once (lit by shadow rays, then by the cache's coarser
+#              levels, marked in the screenshot names), an orbit changes it within a second (at the
+#              same cache level), and Esc quits at once (the build cancelled).
 # errors:      no DISPLAY, unwritable screenshot, missing model, over-budget resolution: one clear
 #              message and exit status 1, never a crash.
 set -u
@@ -140,7 +144,9 @@ interactive_inner() {
       done
       f=$(ls -t "$shots"/octocloud-*.png 2>/dev/null | head -1)
       if [ -z "$f" ]; then fail "P wrote no octocloud-*.png into --screenshot-dir"; return; fi
-      if [[ "$f" == *-2spp*.png ]]; then cp "$f" "$work/$name.png"; return; fi
+      # A finished image with the light cache (not "-2spp-shadow-rays.png", the provisional image
+      # while the cache is being made).
+      if [[ "$f" == *-2spp.png || "$f" == *-2spp-[0-9]*.png ]]; then cp "$f" "$work/$name.png"; return; fi
       sleep 0.3
     done
     fail "no finished image for $name"
@@ -234,7 +240,8 @@ start_viewer() {
   xdotool windowfocus --sync "$wid"
   n=0
 }
-# Presses the keys $2 (P or shift+p) and waits until a screenshot with $3 spp lands; leaves it as
+# Presses the keys $2 (P or shift+p) and waits until a screenshot with $3 spp lands, rendered with
+# the whole light cache (not "-shadow-rays" or "-light-cache-K", while it is made); leaves it as
 # $work/$1.png.
 snap() {
   local name=$1 keys=$2 spp=$3 f tries
@@ -248,7 +255,10 @@ snap() {
     done
     f=$(ls -t "$shots"/octocloud-*.png 2>/dev/null | head -1)
     if [ -z "$f" ]; then fail "no screenshot for $name"; return; fi
-    if [[ "$f" == *-${spp}spp*.png ]]; then cp "$f" "$work/$name.png"; return; fi
+    if [[ "$f" == *-${spp}spp.png || "$f" == *-${spp}spp-[0-9]*.png ]]; then
+      cp "$f" "$work/$name.png"
+      return
+    fi
     sleep 0.3
   done
   fail "no finished image for $name"
@@ -337,6 +347,84 @@ taps_inner() {
   stop_viewer
 }
 
+# ---- wait: an orbit while a long light cache is being made shows within a second --------------
+# Presses P and waits (at most 2 s) for the new screenshot; prints its path.
+grab() {
+  local before f
+  before=$(ls "$shots"/octocloud-*.png 2>/dev/null | wc -l)
+  xdotool key p
+  for _ in $(seq 1 200); do
+    f=$(ls "$shots"/octocloud-*.png 2>/dev/null | wc -l)
+    [ "$f" -gt "$before" ] && break
+    sleep 0.01
+  done
+  ls -t "$shots"/octocloud-*.png 2>/dev/null | head -1
+}
+# The light-cache note of a screenshot's name: shadow-rays, light-cache-K, or "" (the whole cache).
+# (Names: ...-<spp>spp[-<note>][-<n>].png, n numbering shots of the same second.)
+note_of() {
+  local b re='^-(shadow-rays|light-cache-[0-9]+)(-[0-9]+)?$'
+  b=$(basename "$1" .png)
+  b=${b#*spp}
+  if [[ "$b" =~ $re ]]; then echo "${BASH_REMATCH[1]}"; fi
+}
+wait_inner() {
+  # One sample per pixel: the images compared have the same spp and seed, so only the camera (or
+  # the cache's level, kept the same below) can make them differ.
+  start_viewer wait --spp 1 --light-cache-samples 4096 || return
+  xdotool mousemove --window "$wid" 420 200
+  local first="" note="" t_start shown=""
+  t_start=$(date +%s.%N)
+  # The image shows at once, lit by shadow rays or the cache's first levels (1, 4, 16, ...
+  # samples a leaf); then wait for the level of 1024 samples, which the refinement to 4096 keeps
+  # for many seconds: the orbit below happens during that build, at a level that stays.
+  for _ in $(seq 1 150); do
+    first=$(grab)
+    note=$(note_of "$first")
+    if [ -z "$shown" ] && [[ "$first" == *-1spp* ]] && [ -n "$note" ]; then
+      shown="$(basename "$first") after $($py -c "print(f'{$(date +%s.%N) - $t_start:.2f}')") s"
+    fi
+    [[ "$first" == *-1spp* ]] && [ "$note" = light-cache-1024 ] && $png varied "$first" > /dev/null 2>&1 && break
+    sleep 0.2
+  done
+  echo "first image: $shown"
+  [ -n "$shown" ] || fail "no image marked as made while the light cache is (shadow rays or a level)"
+  [ "$note" = light-cache-1024 ] || { fail "no image at the cache's level 1024 ($first)"; stop_viewer; return; }
+  echo "level 1024 shown after $($py -c "print(f'{$(date +%s.%N) - $t_start:.2f}')") s"
+  cp "$first" before.png
+  # Orbit: a left drag over the image.
+  xdotool mousemove --window "$wid" 380 200 mousedown 1
+  for i in $(seq 1 10); do xdotool mousemove --window "$wid" $((380 + 8 * i)) $((200 + 2 * i)); sleep 0.02; done
+  xdotool mouseup 1
+  local t0 t1 f changed=""
+  t0=$(date +%s.%N)
+  while :; do
+    f=$(grab)
+    t1=$(date +%s.%N)
+    if [[ "$f" == *-1spp* ]] && [ "$(note_of "$f")" = "$note" ] &&
+      $png differ before.png "$f" 0.05 > /dev/null 2>&1; then
+      changed=$f
+      break
+    fi
+    $py -c "import sys; sys.exit(0 if $t1 - $t0 < 1.0 else 1)" || break
+  done
+  local dt
+  dt=$($py -c "print(f'{$t1 - $t0:.3f}')")
+  if [ -n "$changed" ]; then
+    echo "the orbit showed after ${dt} s ($(basename "$changed"), before: $(basename "$first"))"
+    $py -c "import sys; sys.exit(0 if $t1 - $t0 < 1.0 else 1)" || fail "the orbit took ${dt} s to show"
+  else
+    fail "the orbit did not change the image within 1 s (${dt} s; last $(basename "$f"), before $(basename "$first"))"
+  fi
+  # Esc while the cache is still being refined quits at once.
+  [ -n "$(note_of "$(grab)")" ] || fail "the cache was done already: Esc was not tested during a build"
+  local q0
+  q0=$(date +%s.%N)
+  stop_viewer
+  echo "Esc quit after $($py -c "print(f'{$(date +%s.%N) - $q0:.2f}')") s"
+  cat err.txt
+}
+
 errors_part() {
   # No display: one line pointing to `octocloud render`, status 1.
   env -u DISPLAY -u WAYLAND_DISPLAY "$bin" view "${common[@]}" > out.txt 2> err.txt
@@ -372,13 +460,14 @@ case $part in
     xvfb bash "$here/$(basename "$0")" interactive-inner "$bin" "$py"
     exit $? ;;
   interactive-inner) interactive_inner ;;
-  layout | taps)
+  layout | taps | wait)
     xvfb bash "$here/$(basename "$0")" "$part-inner" "$bin" "$py"
     exit $? ;;
   layout-inner) layout_inner ;;
   taps-inner) taps_inner ;;
+  wait-inner) wait_inner ;;
   errors) errors_part ;;
-  *) echo "usage: $0 frames|interactive|layout|taps|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
+  *) echo "usage: $0 frames|interactive|layout|taps|wait|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
 esac
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"
