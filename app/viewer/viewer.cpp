@@ -214,13 +214,13 @@ void ViewerApp::draw(int fw, int fh) {
   glScissor(r.x, gl_y, r.w, r.h);
   render_.draw_image(r.x, gl_y, r.w, r.h);
   // The overlay uses the camera the image was rendered with, at the image's size.
-  if (settings_.wireframe && model_.has_octree()) {
+  if (settings_.wireframe && model_.has_octree() && model_.wire()) {
     const Camera& c = render_.shown_camera(settings_.camera);
     const Vec3d centre = (model_.bounds_lo() + model_.bounds_hi()) * 0.5;
     const double d = length(centre - Vec3d(c.eye));
     const double radius = 0.5 * length(model_.bounds_hi() - model_.bounds_lo());
-    wireframe_.draw(c, r.w, r.h, settings_.wire, wire_range_, float(std::max(0.0, d - radius)),
-                    float(d + radius));
+    wireframe_.draw(*model_.wire(), c, r.w, r.h, settings_.wire, wire_range_,
+                    float(std::max(0.0, d - radius)), float(d + radius));
   }
   glDisable(GL_SCISSOR_TEST);
   glViewport(0, 0, fw, fh);

@@ -44,6 +44,11 @@ enum class WireLevels {
   All,       // every level kept, root to leaves
 };
 constexpr double kReadableBoxPixels = 6.0;
+// Boxes whose edge spans fewer pixels than these are drawn as one point each instead of 12 lines
+// (app/viewer_core/wireframe_split.h): the outline of their screen rectangle under
+// kOutlineBoxPixels, their 12 projected edges under kPointBoxPixels.
+constexpr double kOutlineBoxPixels = 4.0;
+constexpr double kPointBoxPixels = 12.0;
 
 // How the overlay draws them (app/viewer/wireframe.h), edited in the panel.
 struct WireframeStyle {
@@ -51,6 +56,8 @@ struct WireframeStyle {
   bool depth_fade = true;                // far edges fade (to a quarter of the opacity)
   float color[3] = {1.0f, 0.75f, 0.2f};  // sRGB
   float opacity = 0.3f;
+  double max_outline_px = kOutlineBoxPixels;  // 0: no box as an outline
+  double max_point_px = kPointBoxPixels;      // 0: every box as its 12 edges
 };
 
 // A run of boxes to draw: boxes[first, first + count).

@@ -6,7 +6,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -19,6 +21,7 @@
 #include "app/viewer_core/screenshot.h"
 #include "app/viewer_core/viewer_model.h"
 #include "app/viewer_core/wireframe_boxes.h"
+#include "app/viewer_core/wireframe_split.h"
 #include "base/check.h"
 #include "octree/morton.h"
 #include "octree/resolution_budget.h"
@@ -190,6 +193,86 @@ TEST(WireframeBoxes, LargeTreesAreCappedAndSaySo) {
   // Bounds still cover every leaf.
   EXPECT_LE(some.bounds_lo.x, -0.5);
   EXPECT_GE(some.bounds_hi.x, 0.5);
+}
+
+// The split of the boxes into outlines, points and 12 lines by size on screen: a camera on the z
+// axis looking down -z, a 90-degree field of view on a 200-pixel image, so a box of edge s whose
+// centre is at depth d spans 100 s / d pixels.
+TEST(WireframeSplit, BySizeOnScreen) {
+  Camera cam;
+  cam.eye = Vec3(0.0f, 0.0f, 0.0f);
+  cam.target = Vec3(0.0f, 0.0f, -1.0f);
+  cam.fov_y_deg = 90.0f;
+  const int height = 200;
+  // A box of edge s centred at (x, 0, -d).
+  auto box = [](float x, float d, float s) {
+    return WireBox{{x - 0.5f * s, -0.5f * s, -d - 0.5f * s}, s};
+  };
+  WireframeBoxes w;
+  w.boxes = {
+      box(0.0f, 10.0f, 0.2f),    // 0: 2 px
+      box(1.0f, 10.0f, 0.39f),   // 1: 3.9 px
+      box(-1.0f, 10.0f, 0.41f),  // 2: 4.1 px
+      box(0.0f, 5.0f, 0.5f),     // 3: 10 px
+      box(0.0f, 5.0f, 0.61f),    // 4: 12.2 px
+      box(0.0f, 2.0f, 1.0f),     // 5: 50 px
+      box(0.0f, -3.0f, 0.1f),    // 6: behind the eye
+      box(0.0f, 0.05f, 0.1f),    // 7: the eye inside it (its centre nearer than its half diagonal)
+      box(3.0f, 10.0f, 0.1f),    // 8: 1 px, far to the side (depth, not distance, sets the size)
+  };
+  EXPECT_NEAR(box_pixels(w.boxes[0], cam, height), 2.0, 1e-5);
+  EXPECT_NEAR(box_pixels(w.boxes[3], cam, height), 10.0, 1e-5);
+  EXPECT_NEAR(box_pixels(w.boxes[8], cam, height), 1.0, 1e-5);
+  EXPECT_TRUE(std::isinf(box_pixels(w.boxes[6], cam, height)));
+  WireSplit split;
+  split_wire_boxes(w, WireRange{0, w.boxes.size(), -1}, cam, height, 4.0, 12.0, split);
+  EXPECT_EQ(split.outlines, (std::vector<uint32_t>{0, 1, 8}));
+  EXPECT_EQ(split.points, (std::vector<uint32_t>{2, 3}));
+  EXPECT_EQ(split.edges, (std::vector<uint32_t>{4, 5, 6, 7}));
+  // A run of the boxes: only those, by index into the whole buffer.
+  split_wire_boxes(w, WireRange{3, 3, -1}, cam, height, 4.0, 12.0, split);
+  EXPECT_TRUE(split.outlines.empty());
+  EXPECT_EQ(split.points, (std::vector<uint32_t>{3}));
+  EXPECT_EQ(split.edges, (std::vector<uint32_t>{4, 5}));
+  // Thresholds of 0: every box as 12 lines; a taller image makes the same boxes larger.
+  split_wire_boxes(w, WireRange{0, w.boxes.size(), -1}, cam, height, 0.0, 0.0, split);
+  EXPECT_EQ(split.edges.size(), w.boxes.size());
+  split_wire_boxes(w, WireRange{0, w.boxes.size(), -1}, cam, 2 * height, 4.0, 12.0, split);
+  EXPECT_EQ(split.outlines, (std::vector<uint32_t>{0, 8}));
+  EXPECT_EQ(split.points, (std::vector<uint32_t>{1, 2}));
+  // On a 4-pixel image box 7 (the eye inside it) spans 4 pixels but still goes as lines.
+  split_wire_boxes(w, WireRange{7, 1, -1}, cam, 4, 12.0, 12.0, split);
+  EXPECT_NEAR(box_pixels(w.boxes[7], cam, 4), 4.0, 1e-5);
+  EXPECT_EQ(split.edges, (std::vector<uint32_t>{7}));
+}
+
+// Every box of a real octree's levels lands in exactly one list, in the range's order.
+TEST(WireframeSplit, PartitionsTheRange) {
+  const Octree t = build(test::make_box(Vec3(-0.5f, -0.3f, -0.2f), Vec3(0.5f, 0.3f, 0.2f)), 0.02);
+  const WireframeBoxes w = make_wireframe_boxes(t, 1u << 22);
+  Camera cam;
+  cam.eye = Vec3(0.3f, 0.4f, 1.6f);
+  WireSplit split;
+  split_wire_boxes(w, WireRange{0, w.boxes.size(), -1}, cam, 720, kOutlineBoxPixels,
+                   kPointBoxPixels, split);
+  // From this view the leaves (0.02 at about 1.7: 8 pixels) are points, the root lines.
+  EXPECT_GT(split.points.size(), 0u);
+  EXPECT_GT(split.edges.size(), 0u);
+  std::vector<uint32_t> all = split.outlines;
+  all.insert(all.end(), split.points.begin(), split.points.end());
+  all.insert(all.end(), split.edges.begin(), split.edges.end());
+  ASSERT_EQ(all.size(), w.boxes.size());
+  for (const std::vector<uint32_t>* list : {&split.outlines, &split.points, &split.edges})
+    EXPECT_TRUE(std::is_sorted(list->begin(), list->end()));
+  std::sort(all.begin(), all.end());
+  for (size_t i = 0; i < all.size(); ++i) ASSERT_EQ(all[i], uint32_t(i));
+  // Each box is in the list its size on screen says.
+  for (uint32_t i : split.outlines) EXPECT_LT(box_pixels(w.boxes[i], cam, 720), kOutlineBoxPixels);
+  for (uint32_t i : split.points) {
+    EXPECT_GE(box_pixels(w.boxes[i], cam, 720), kOutlineBoxPixels);
+    EXPECT_LT(box_pixels(w.boxes[i], cam, 720), kPointBoxPixels);
+  }
+  for (uint32_t i : split.edges) EXPECT_GE(box_pixels(w.boxes[i], cam, 720), kPointBoxPixels);
 }
 
 // ---- screenshots ------------------------------------------------------------------------------
