@@ -18,6 +18,16 @@ if(NOT TARGET oc_viewer)
 endif()
 
 find_program(OC_XVFB_RUN xvfb-run)
+# The wireframe's split path against the former instanced lines, pixel by pixel (under Xvfb).
+add_executable(oc_wireframe_paths_test ${CMAKE_CURRENT_LIST_DIR}/wireframe_paths_test.cpp)
+target_link_libraries(oc_wireframe_paths_test PRIVATE oc_viewer)
+target_compile_definitions(oc_wireframe_paths_test PRIVATE OC_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+if(OC_XVFB_RUN)
+  add_test(NAME gui.viewer.wireframe_paths
+           COMMAND ${OC_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                   $<TARGET_FILE:oc_wireframe_paths_test>)
+  set_tests_properties(gui.viewer.wireframe_paths PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+endif()
 find_program(OC_XDOTOOL xdotool)
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(NOT OC_XVFB_RUN OR NOT OC_XDOTOOL OR NOT Python3_Interpreter_FOUND)
