@@ -5,8 +5,9 @@
 #                              viewer; runs the unit and command-line tests, then each libFuzzer
 #                              target (tests/fuzz) for FUZZ_SECONDS (default 15) from its seeds
 #   scripts/sanitize.sh tsan   build-tsan/: ThreadSanitizer, with the viewer where GLFW is found;
-#                              runs the viewer's background-builder tests and the CPU renderer
-#                              (and octree builder) tests
+#                              runs the viewer's background-builder tests, the light cache's
+#                              (its builder thread, progressive levels, cancellation) and the CPU
+#                              renderer (and octree builder) tests
 # A finding fails the script: a sanitizer report, a leak (LeakSanitizer; only the system GL
 # driver's leaks are suppressed, tests/sanitizers/lsan-gl-driver.supp), a fuzz crash (its input
 # is left in build-asan/fuzz-artifacts/; add it to tests/fuzz/regressions/<target>/).
@@ -40,7 +41,7 @@ case "$kind" in
     fi
     cmake --build build-tsan -j "$jobs" --target "${targets[@]}"
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/tests/sanitizers/tsan.supp"
-    build-tsan/tests/oc_unit_tests --gtest_filter='Compositing.*:Cpu/BackendImage.*:Builder.*'
+    build-tsan/tests/oc_unit_tests --gtest_filter='Compositing.*:Cpu/BackendImage.*:Builder.*:LightCache*'
     if [ -x build-tsan/tests/oc_viewer_tests ]; then
       build-tsan/tests/oc_viewer_tests --gtest_filter='OctreeBuilderThread.*:ResolutionBudget.*'
     else
