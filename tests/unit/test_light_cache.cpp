@@ -283,9 +283,9 @@ TEST(LightCacheCancel, RaisedFlagStopsTheBuildAtOnce) {
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.0);
 }
 
-// A long exact build (the bunny at 0.02 solid, 4096 samples a leaf: tens of seconds) is
-// superseded by a short one (16 samples a leaf): its result arrives within seconds, the long one
-// never.
+// A long build (the bunny at 0.02 solid, 4096 samples a leaf: tens of seconds) is
+// superseded by a short one (16 samples a leaf): its result arrives in about the short one's own
+// time, the long one's never.
 TEST(LightCacheCancel, NewerRequestSupersedesTheRunningOne) {
   auto tree = std::make_shared<const Octree>(bunny(0.02, Fill::Solid));
   LightCacheThread thread;
@@ -297,6 +297,11 @@ TEST(LightCacheCancel, NewerRequestSupersedesTheRunningOne) {
   EXPECT_TRUE(st.active());
   EXPECT_FALSE(st.text().empty());
   const Scene fast = cache_scene(16);
+  // How long the short cache takes on its own (on this thread, as the builder's arena does),
+  // measured while the long one runs: the bound below scales with the machine and a sanitizer.
+  const Clock::time_point a0 = Clock::now();
+  const std::vector<float> fast_alone = cache_of(*tree, fast, 1);
+  const double alone = std::chrono::duration<double>(Clock::now() - a0).count();
   const Clock::time_point t0 = Clock::now();
   thread.start(LightCacheRequest{tree, fast, 1});
   // The levels (1, 4 points a leaf, then 16) come in order, the newest replacing one not polled.
@@ -316,11 +321,13 @@ TEST(LightCacheCancel, NewerRequestSupersedesTheRunningOne) {
   EXPECT_TRUE(r->final);
   EXPECT_EQ(r->samples, 16u);
   const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
-  EXPECT_LT(waited, 5.0);
+  // The long build (256 times the points) is dropped at once: the short one lands in about its
+  // own time, far under the long one's.
+  EXPECT_LT(waited, 3.0 * alone + 1.0) << "the short cache alone took " << alone << " s";
   EXPECT_TRUE(r->error.empty()) << r->error;
   EXPECT_NE(r->report.note.find("16 light samples"), std::string::npos) << r->report.note;
   EXPECT_TRUE(same_light_cache(r->scene, fast));
-  EXPECT_EQ(r->cache, cache_of(*tree, fast, 1));
+  EXPECT_EQ(r->cache, fast_alone);
   EXPECT_FALSE(thread.busy());
   // cancel() with nothing queued leaves it idle; a cancelled request delivers nothing.
   thread.start(LightCacheRequest{tree, slow, 1});
