@@ -118,7 +118,8 @@ TEST(LightPoints, PrefixesAreNetsAndEachPointIsUniform) {
       for (uint32_t j = 0; j <= m; ++j) {
         std::vector<int> hits(n, 0);
         for (uint32_t k = 0; k < n; ++k) {
-          const uint32_t a = (reverse_bits(k) ^ s1) >> (32 - j) & ((1u << j) - 1u);
+          // The top j bits of u1 and the top m - j of u2 (none: 0; a shift by 32 is undefined).
+          const uint32_t a = j == 0 ? 0u : (reverse_bits(k) ^ s1) >> (32 - j);
           const uint32_t b = j == m ? 0u : (sobol_second(k) ^ s2) >> (32 - (m - j));
           ++hits[(a << (m - j)) | b];
         }
