@@ -73,7 +73,7 @@ inline std::vector<std::shared_ptr<const Mesh>> small_meshes() {
   return out;
 }
 
-// A closed UV sphere (96 x 192, 36,480 triangles, as many as the dragon's res3 model) whose
+// A closed UV sphere (96 x 192, 36,480 triangles; the dragon's res3 model has 47,794) whose
 // radius is modulated by 1 + 0.15 sin(5x) sin(7y) sin(3z): thin bumps and saddles at every
 // resolution, in every build, whether or not the dragon has been fetched.
 inline std::shared_ptr<const Mesh> bumpy_sphere() {
