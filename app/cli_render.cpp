@@ -25,8 +25,6 @@
 #include "app/video_encode.h"
 #include "base/check.h"
 #include "mesh/input_limits.h"
-#include "render/cpu_device.h"
-#include "render/light_cache_build.h"
 
 namespace oc {
 
@@ -222,10 +220,9 @@ int run_render(const RenderFlags& f) {
     }
   }
   if (reads_light_cache(job.scene)) {
-    // The stratified cache, made at once: a float per leaf (render/light_cache_build.h).
-    const double cache_bytes = double(tree.header.leaf_count) * 4.0 +
-                               LightCacheBuilder<CpuDevice>::scratch_bytes(
-                                   tree.header, job.scene, LightCacheMethod::Stratified, false);
+    // The stratified cache, made at once: a float per leaf, no scratch
+    // (render/light_cache_build.h).
+    const double cache_bytes = double(tree.header.leaf_count) * 4.0;
     const uint32_t samples = std::max<uint32_t>(1, job.scene.light_cache_samples);
     // On the CPU a shadow traversal takes about a microsecond a core: a cache of over 2^32 of
     // them would run for hours (a GPU makes it in seconds). Refused rather than left to seem hung.

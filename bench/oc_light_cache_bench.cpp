@@ -172,7 +172,8 @@ int main(int argc, char** argv) {
         // before) or deferred (shadow rays until the cache arrives, as the CPU viewer does now).
         for (int mode = 0; mode < (first_image ? 2 : 0); ++mode) {
           const bool deferred = mode == 1;
-          const char* name = deferred ? "deferred cache, shadow rays" : "cache first, as before";
+          const char* name =
+              deferred ? "deferred cache, shadow rays" : "cache first, the renderer's own build";
           Scene scene = job.scene;
           scene.estimator = LightEstimator::LightCache;
           scene.light_cache_samples = samples;

@@ -70,17 +70,6 @@ class LightCacheBuilder {
     return stratified(p, leaf_codes, cache, ctl, samples);
   }
 
-  // Device bytes a build of this scene needs beyond the cache: the stratified cache's running
-  // sums when progressive (a double a leaf), the exact cache's partial sums (a float per leaf
-  // and chunk of 64 light samples).
-  static double scratch_bytes(const OctreeHeader& h, const Scene& s, LightCacheMethod method,
-                              bool progressive) {
-    if (method == LightCacheMethod::Stratified)
-      return progressive ? double(h.leaf_count) * 8.0 : 0.0;
-    const uint32_t k = std::max<uint32_t>(1, s.light_cache_samples);
-    return double(h.leaf_count) * 4.0 * double(light_cache_chunks(k));
-  }
-
  private:
   bool stratified(const RenderParams& p, const uint64_t* leaf_codes, float* cache,
                   const LightCacheControl& ctl, uint32_t samples) {
