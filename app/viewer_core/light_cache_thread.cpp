@@ -59,9 +59,10 @@ WaitStatus LightCacheThread::status() const {
   if (pending_) return WaitStatus{"making the light cache", 0.0f};
   if (running_ && pending_id_ == latest_id_) {
     const uint32_t level = level_samples_.load();
+    // Short enough for the status line beside the spp at small windows: "light cache 64/4096".
     return WaitStatus{level == 0 ? std::string("making the light cache")
-                                 : "refining the light cache (" + std::to_string(level) +
-                                       " light samples a leaf so far)",
+                                 : "light cache " + std::to_string(level) + "/" +
+                                       std::to_string(running_samples_),
                       progress_.load()};
   }
   return WaitStatus{};
@@ -82,6 +83,7 @@ void LightCacheThread::run() {
       running_ = true;
       progress_ = 0.0f;
       level_samples_ = 0;
+      running_samples_ = std::max<uint32_t>(1, request.scene.light_cache_samples);
     }
     LightCacheResult result;
     result.id = id;

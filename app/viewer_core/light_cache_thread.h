@@ -65,6 +65,7 @@ class LightCacheThread {
   uint64_t pending_id_ = 0, latest_id_ = 0;
   std::optional<LightCacheResult> done_;
   bool running_ = false, quit_ = false;
+  uint32_t running_samples_ = 0;  // the running request's light samples a leaf (under mutex_)
   std::atomic<bool> cancel_{false};
   std::atomic<float> progress_{0.0f};
   std::atomic<uint32_t> level_samples_{0};  // the running request's last level done (0: none)
