@@ -54,7 +54,10 @@ def fit_exponent(xs, ys):
 
 
 def run_point(args, res, fill, estimator, out=None, seed=None):
-    cmd = [os.path.join(args.bin_dir, "bench", "oc_scaling"), "--model", args.model, "--res", str(res),
+    exe = os.path.join(args.bin_dir, "bench", "oc_scaling")  # a build folder, or a staged one
+    if not os.path.exists(exe):
+        exe = os.path.join(args.bin_dir, "oc_scaling")
+    cmd = [exe, "--model", args.model, "--res", str(res),
            "--fill", fill, "--size", args.size, "--spp", str(args.spp), "--estimator", estimator,
            "--backend", args.backend, "--max-octree-mb", str(args.max_octree_mb),
            "--build-repeats", str(args.build_repeats if estimator == "none" else 1)]

@@ -8,12 +8,9 @@ preset=${1:-release}
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 
-packages=(build-essential cmake ninja-build pkg-config git clang-format
-  libtbb-dev zlib1g-dev nlohmann-json3-dev libcli11-dev libstb-dev
-  libgtest-dev libbenchmark-dev libgmp-dev libnanovdb-dev libopenexr-dev
-  libglfw3-dev python3-glad libimgui-dev libglm-dev
-  xvfb xauth xdotool libgl1-mesa-dri
-  clang-14 libclang-rt-14-dev)  # sanitizer builds and libFuzzer targets (scripts/sanitize.sh)
+# Every package the build, the test suite and the documented commands need: scripts/packages.txt
+# (one a line; tests/tools/external_commands.py checks it against every command they call).
+mapfile -t packages < <(sed -e 's/#.*//' -e 's/[[:space:]]//g' -e '/^$/d' "$root/scripts/packages.txt")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

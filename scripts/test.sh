@@ -9,7 +9,12 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/setup.sh" release
 "$root/scripts/check-format.sh"
-ctest --preset release "$@"
+status=0
+ctest --preset release "$@" || status=$?
+# ctest names skipped tests but not why: each prints a "SKIPPED: reason" line.
+log="$root/build/Testing/Temporary/LastTest.log"
+[ -f "$log" ] && awk '/^"[^"]+" start time/ {name = $1} /^SKIPPED: / {print "skipped " name ": " substr($0, 10)}' "$log"
+[ "$status" -eq 0 ] || exit "$status"
 if [ "${OC_SKIP_SANITIZERS:-0}" != 1 ]; then
   "$root/scripts/sanitize.sh" asan
   "$root/scripts/sanitize.sh" tsan

@@ -33,6 +33,27 @@ endif()
 # --turntable: frames written and equal to stills where they must be, bad input refused.
 add_test(NAME cli.turntable COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/turntable_test.sh
          $<TARGET_FILE:octocloud> $<TARGET_FILE:oc_image_diff> ${PROJECT_SOURCE_DIR}/assets)
+# The real ffmpeg's encode: skipped (exit 77, shown by ctest as skipped) where ffmpeg is not
+# installed, since it is optional (scripts/commands.txt).
+add_test(NAME cli.turntable_mp4 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/turntable_test.sh
+         $<TARGET_FILE:octocloud> $<TARGET_FILE:oc_image_diff> ${PROJECT_SOURCE_DIR}/assets mp4)
+set_tests_properties(cli.turntable_mp4 PROPERTIES SKIP_RETURN_CODE 77)
+# Every external command the tests and scripts call is installed by scripts/setup.sh
+# (scripts/packages.txt) or is optional and probed (scripts/commands.txt); and the checker
+# itself finds what a tree with an unlisted, an unprobed optional and an uninstalled required
+# command gets wrong (tests/data/external_commands/).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME setup.external_commands
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/external_commands.py ${PROJECT_SOURCE_DIR})
+add_test(NAME setup.external_commands_finds_problems
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/external_commands.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/external_commands)
+set_tests_properties(setup.external_commands_finds_problems PROPERTIES WILL_FAIL TRUE)
+add_test(NAME setup.external_commands_names_problems
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/external_commands.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/external_commands)
+set_tests_properties(setup.external_commands_names_problems PROPERTIES PASS_REGULAR_EXPRESSION
+  "tests/probe.sh:4 calls 'frobnicate', which scripts/commands.txt does not list.*tests/probe.sh calls optional 'ffmpeg' without .command -v ffmpeg. first.*'wibble' is required but its package wibble-tools is not in scripts/packages.txt.*3 problems")
 # A render split into tiles and sample ranges, run as independent jobs by GNU parallel and
 # merged: the whole image again (bit for bit for tiles).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/split_merge_test.sh)

@@ -12,11 +12,16 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 dest=${2:-$root/.device}
 rm -rf "$dest"
 mkdir -p "$dest/lib"
-for b in octocloud tests/oc_gpu_tests bench/oc_figures bench/oc_trav_bench bench/oc_gpu_build_bench; do
+bins=(octocloud tests/oc_gpu_tests tests/oc_image_diff bench/oc_figures bench/oc_trav_bench
+  bench/oc_gpu_build_bench bench/oc_light_cache_bench bench/oc_scaling)
+for b in "${bins[@]}"; do
   [ -x "$build/$b" ] && cp "$build/$b" "$dest/"
 done
+# GNU parallel (a Perl script) for the split renders' test there, which has none.
+mkdir -p "$dest/bin"
+[ -x /usr/bin/parallel ] && cp /usr/bin/parallel "$dest/bin/"
 # Every shared library the binaries load except the C and C++ runtimes (newer there).
-for b in "$dest"/octocloud "$dest"/oc_gpu_tests "$dest"/oc_figures "$dest"/oc_trav_bench "$dest"/oc_gpu_build_bench; do
+for b in "$dest"/oc*; do
   [ -x "$b" ] || continue
   ldd "$b" | awk '$3 ~ /^\// {print $3}' | while read -r path; do
     case $(basename "$path") in

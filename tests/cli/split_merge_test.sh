@@ -16,7 +16,7 @@ bad() {
   fail=$((fail + 1))
   echo "FAIL: $*"
 }
-command -v parallel >/dev/null || { echo "GNU parallel not found (apt-get install parallel)"; exit 1; }
+command -v parallel >/dev/null || { echo "GNU parallel not found: scripts/setup.sh installs it (scripts/packages.txt)"; exit 1; }
 
 # The bundled bunny scene with the light cache (the cache must be the same in every part), odd
 # sizes (bands of unequal height), 7 spp (the CPU's passes of several samples).

@@ -4,8 +4,11 @@
 # its eye's third coordinate is 1e-16, not 0), .mp4 through ffmpeg on PATH (a stand-in ffmpeg
 # that checks what it is given; a clear error without one; the real one, checked with ffprobe,
 # where it is installed), bad N and patterns refused.
-#   turntable_test.sh OCTOCLOUD OC_IMAGE_DIFF ASSET_DIR
+#   turntable_test.sh OCTOCLOUD OC_IMAGE_DIFF ASSET_DIR [mp4]
+# With mp4, only the encode through the real ffmpeg (ctest's cli.turntable_mp4): exit 77, which
+# ctest reports as skipped, where ffmpeg or ffprobe is not installed (they are optional).
 set -u
+mode=${4:-all}
 bin=$(realpath "$1")  # absolute: one case runs from another folder
 diff_tool=$2
 assets=$(realpath "$3")
@@ -19,6 +22,30 @@ look=(--model "$assets/bunny.obj" --res 0.05 --size 40x30 --spp 2 --backend cpu 
 base=("${look[@]}" --eye 0,0.3,2)
 relmse() { "$diff_tool" "$1" "$2" | sed -n 's/^relmse \([^ ]*\) .*/\1/p'; }
 lt() { python3 -c "import sys; sys.exit(0 if float('$1') < float('$2') else 1)"; }
+
+# The real ffmpeg where it is installed: a playable .mp4 with every frame, odd sizes padded to
+# even, under a name ffmpeg would otherwise read as a protocol (take:1), with a '%' in the
+# folder and in TMPDIR (ffmpeg reads its input name printf-style).
+real_mp4() {
+  mkdir -p "$tmp/100%" "$tmp/tmp%d"
+  probe() { ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=codec_name,nb_read_frames,width,height -of csv=p=0 "$1"; }
+  if (cd "$tmp/100%" && TMPDIR="$tmp/tmp%d" "$bin" render --model "$assets/bunny.obj" --res 0.05 --size 41x31 --spp 2 --backend cpu --turntable 8 --out take:1.mp4 >"$tmp/out" 2>"$tmp/err"); then ok; else bad "mp4 through the real ffmpeg: $(cat "$tmp/err")"; fi
+  p=$(probe "$tmp/100%/take:1.mp4" 2>&1)
+  echo "ffprobe of the 8-frame 41x31 turntable: $p"
+  case "$p" in *,42,32,8 | *,42,32,8,*) ok ;; *) bad "ffprobe: expected 42x32 and 8 frames, got '$p'" ;; esac
+  [ -z "$(ls -A "$tmp/tmp%d")" ] && ok || bad "the temporary frames were left: $(ls -A "$tmp/tmp%d")"
+}
+
+if [ "$mode" = mp4 ]; then
+  if ! command -v ffmpeg >/dev/null || ! command -v ffprobe >/dev/null; then
+    echo "SKIPPED: ffmpeg/ffprobe not installed (optional: apt-get install ffmpeg); the real encode is not tested"
+    exit 77
+  fi
+  real_mp4
+  echo "turntable mp4: $pass passed, $fail failed"
+  [ $fail -eq 0 ]
+  exit
+fi
 
 # Frames by the pattern (the folder is created), each path on stdout.
 if "$bin" render "${base[@]}" --turntable 4 --out "$tmp/frames/%03d.pfm" >"$tmp/out" 2>"$tmp/err"; then ok; else bad "turntable render: $(cat "$tmp/err")"; fi
@@ -70,21 +97,6 @@ rc=$?
 [ $rc -eq 1 ] && grep -q "ffmpeg failed (exit status 5)" "$tmp/err" && ok || bad "failing ffmpeg: exit $rc, $(cat "$tmp/err")"
 grep -q "^3 frames from" "$tmp/turn.mp4" && ok || bad "a failed encode replaced the earlier video: $(cat "$tmp/turn.mp4")"
 [ -z "$(ls -A "$tmp" | grep partial)" ] && ok || bad "a failed encode left its partial file: $(ls -A "$tmp")"
-
-# The real ffmpeg where it is installed: a playable .mp4 with every frame, odd sizes padded to
-# even, under a name ffmpeg would otherwise read as a protocol (take:1), with a '%' in the
-# folder and in TMPDIR (ffmpeg reads its input name printf-style).
-if command -v ffmpeg >/dev/null && command -v ffprobe >/dev/null; then
-  mkdir -p "$tmp/100%" "$tmp/tmp%d"
-  probe() { ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=codec_name,nb_read_frames,width,height -of csv=p=0 "$1"; }
-  if (cd "$tmp/100%" && TMPDIR="$tmp/tmp%d" "$bin" render --model "$assets/bunny.obj" --res 0.05 --size 41x31 --spp 2 --backend cpu --turntable 8 --out take:1.mp4 >"$tmp/out" 2>"$tmp/err"); then ok; else bad "mp4 through the real ffmpeg: $(cat "$tmp/err")"; fi
-  p=$(probe "$tmp/100%/take:1.mp4" 2>&1)
-  echo "ffprobe of the 8-frame 41x31 turntable: $p"
-  case "$p" in *,42,32,8 | *,42,32,8,*) ok ;; *) bad "ffprobe: expected 42x32 and 8 frames, got '$p'" ;; esac
-  [ -z "$(ls -A "$tmp/tmp%d")" ] && ok || bad "the temporary frames were left: $(ls -A "$tmp/tmp%d")"
-else
-  echo "no ffmpeg/ffprobe installed: the real encode is not tested"
-fi
 
 # Bad input: one line, exit 1, nothing rendered.
 expect_error() {  # what pattern args...

@@ -31,8 +31,14 @@ endif()
 find_program(OC_XDOTOOL xdotool)
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(NOT OC_XVFB_RUN OR NOT OC_XDOTOOL OR NOT Python3_Interpreter_FOUND)
-  message(STATUS "octocloud: GUI window tests OFF (xvfb-run: ${OC_XVFB_RUN}, xdotool: ${OC_XDOTOOL}, "
+  # Required tools (scripts/packages.txt): their absence fails loudly instead of dropping tests.
+  message(STATUS "octocloud: GUI window tests cannot run (xvfb-run: ${OC_XVFB_RUN}, xdotool: ${OC_XDOTOOL}, "
                  "python3: ${Python3_EXECUTABLE})")
+  add_test(NAME gui.viewer.tools
+           COMMAND ${CMAKE_COMMAND} -E echo "the viewer's window tests need xvfb-run, xdotool and python3"
+                   " (xvfb-run: ${OC_XVFB_RUN}, xdotool: ${OC_XDOTOOL}, python3: ${Python3_EXECUTABLE});"
+                   " scripts/setup.sh installs them")
+  set_tests_properties(gui.viewer.tools PROPERTIES WILL_FAIL TRUE)
   return()
 endif()
 foreach(part frames interactive layout taps wait errors)

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# GPU machine only. Everything of the GPU proof that fits one device call (issue 17), logs in
+# $OUT/proof.tar.gz and a summary last:
+#   1. scripts/device/gpu-check.sh: the GPU suite, compute-sanitizer memcheck/racecheck, the
+#      GPU octree build's benchmark on the full dragon (carry assets/dragon_vrip.ply.gz)
+#   2. oc_light_cache_bench --backend cuda: dragon r = 0.004, shell and solid, every level
+#   3. the split renders on CUDA (tests/cli/split_merge_test.sh, OC_SPLIT_BACKEND=cuda)
+#   4. bench/scaling.py --backend cuda (a short series unless SCALING_FULL=1)
+#   here:  scripts/device/stage.sh build
+#   there: scripts/device/gpu-proof.sh [BIN_DIR, default .device] [STEPS, default 1234]
+set -uo pipefail
+bin=${1:-.device}
+steps=${2:-1234}
+out=${OUT:-$PWD/gpu-out}
+logs="$out/proof"
+mkdir -p "$logs"
+export LD_LIBRARY_PATH="$bin/lib:${LD_LIBRARY_PATH:-}"
+export OCTOCLOUD_ASSETS="$PWD/assets"
+export PATH="$PWD/$bin/bin:$PATH"
+summary=()
+run_step() {  # run_step NAME SECONDS COMMAND...: runs with a log and a time limit, records
+  local name=$1 limit=$2 t0 rc  # pass/fail and seconds
+  shift 2
+  t0=$(date +%s.%N)
+  echo "=== $name: $*"
+  timeout -k 5 "$limit" "$@" >"$logs/$name.log" 2>&1
+  rc=$?
+  summary+=("$( [ $rc -eq 0 ] && echo PASS || echo "FAIL($rc)")  $name  $(python3 -c "print(f'{$(date +%s.%N) - $t0:.1f} s')")")
+  tail -n 12 "$logs/$name.log"
+}
+nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.sm,clocks.max.sm --format=csv,noheader | tee "$logs/gpu.txt"
+case $steps in *1*)
+  OUT="$logs/check" run_step gpu-check "${CHECK_LIMIT:-330}" scripts/device/gpu-check.sh "$bin"
+  grep -E "^(PASS|FAIL|SKIP) " "$logs/gpu-check.log" | sed 's/^/    check: /' >"$logs/check-summary.txt"
+  ;;
+esac
+case $steps in *2*)
+  for fill in shell solid; do
+    run_step "light-cache-$fill" 60 "$bin/oc_light_cache_bench" --backend cuda --model assets/dragon_vrip.ply.gz \
+      --res 0.004 --fill "$fill" --samples 64 --ref-samples 1024 --repeats 5 --json "$logs/light-cache-$fill.json"
+  done
+  ;;
+esac
+case $steps in *3*)
+  if ! parallel --version >/dev/null 2>&1; then
+    echo "GNU parallel does not run here (carried in $bin/bin): the split test cannot run" | tee "$logs/split-merge-cuda.log"
+    summary+=("FAIL  split-merge-cuda (no GNU parallel)")
+  else
+    OC_SPLIT_BACKEND=cuda run_step split-merge-cuda 90 bash tests/cli/split_merge_test.sh "$bin/octocloud" assets
+  fi
+  ;;
+esac
+case $steps in *4*)
+  res=${SCALING_RES:-0.03,0.01,0.005,0.0025}
+  [ "${SCALING_FULL:-0}" = 1 ] && res=0.03,0.02,0.014,0.01,0.007,0.005,0.0035,0.0025,0.0018,0.00125,0.0009
+  PYTHONUNBUFFERED=1 run_step scaling-cuda "${SCALING_LIMIT:-100}" python3 bench/scaling.py --backend cuda --bin-dir "$bin" \
+    --res "$res" --out-dir "$logs/scaling"
+  ;;
+esac
+tar -czf "$out/proof.tar.gz" -C "$out" proof
+echo
+echo "=== summary ($(head -n 1 "$logs/gpu.txt"))"
+printf '%s\n' "${summary[@]}"
+cat "$logs/check-summary.txt" 2>/dev/null
