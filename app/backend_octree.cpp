@@ -23,12 +23,12 @@ void BackendOctree::install(Renderer& renderer) const {
 
 namespace {
 
-// The GPU build has not yet run on a GPU (no device time in the session that wrote it): until its
-// GPU tests pass there, the CPU builder stays the default and OC_OCTREE_BUILD=gpu asks for the
-// GPU build.
-bool gpu_build_asked() {
+// The GPU build is the default wherever the renderer is the CUDA backend (it passed its GPU tests,
+// byte for byte against the CPU builder, and compute-sanitizer); OC_OCTREE_BUILD=cpu asks for the
+// CPU builder, the reference, which is also the fallback when the GPU build fails.
+bool cpu_build_asked() {
   const char* v = std::getenv("OC_OCTREE_BUILD");
-  return v && std::string(v) == "gpu";
+  return v && std::string(v) == "cpu";
 }
 
 }  // namespace
@@ -36,7 +36,7 @@ bool gpu_build_asked() {
 BackendOctree build_octree_for(const Renderer& renderer, const Mesh& mesh, const BuildOptions& opt,
                                bool host_arrays) {
   BackendOctree out;
-  const bool cpu_forced = !gpu_build_asked() || host_arrays;
+  const bool cpu_forced = cpu_build_asked() || host_arrays;
 #if defined(OC_HAVE_CUDA)
   if (renderer.backend() == Backend::Cuda && !cpu_forced) {
     validate_mesh(mesh);
@@ -66,9 +66,11 @@ BackendOctree build_octree_for(const Renderer& renderer, const Mesh& mesh, const
   }
 #endif
   if (out.note.empty())
-    out.note = renderer.backend() == Backend::Cuda && cpu_forced
-                   ? "octree built on the CPU (OC_OCTREE_BUILD=gpu builds it on the GPU)"
-                   : "octree built on the CPU";
+    out.note =
+        renderer.backend() == Backend::Cuda && cpu_forced
+            ? (host_arrays ? "octree built on the CPU (a split render hashes it in host memory)"
+                           : "octree built on the CPU (OC_OCTREE_BUILD=cpu)")
+            : "octree built on the CPU";
   out.tree = build_octree(mesh, opt);
   return out;
 }
@@ -87,7 +89,7 @@ OctreeBuildSession::~OctreeBuildSession() = default;
 Octree OctreeBuildSession::build(const std::shared_ptr<const Mesh>& mesh, const BuildOptions& opt,
                                  bool on_gpu, std::string* note) {
   OC_CHECK(mesh != nullptr);
-  if (!gpu_build_asked()) on_gpu = false;
+  if (cpu_build_asked()) on_gpu = false;
 #if defined(OC_HAVE_CUDA)
   Impl& m = *impl_;
   if (on_gpu && !m.gpu_failed) {

@@ -44,7 +44,9 @@ int run_render(const RenderFlags& f);
 struct MergeFlags {
   std::string out;
   std::vector<std::string> parts;
-  bool partial = false;  // allow a band of rows short of the whole image (one tile's ranges)
+  bool partial = false;      // allow a band of rows short of the whole image (one tile's ranges)
+  double max_memory_mb = 0;  // the merge's memory budget (0: the default, half the machine's)
+  CLI::Option* o_mm = nullptr;
 };
 int run_merge(const MergeFlags& f);
 

@@ -42,6 +42,7 @@ int run_export(const ExportFlags& f) {
   opt.max_octree_mb = f.max_octree_mb;
   depth_for_resolution(opt.resolution);
   check_writable(f.out);
+  RemoveTemporariesOnSignal signals;  // an interrupted export leaves no temporary behind
   const double max_memory_mb = memory_budget_flag(f.max_memory_mb, f.o_mm);
   const Mesh mesh = load_mesh(f.model, read_limits_for_budget(max_memory_mb));
   fit_octree_budget(opt, max_memory_mb, mesh_bytes(mesh), 0);

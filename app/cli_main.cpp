@@ -47,6 +47,9 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
       ->required();
   merge->add_flag("--partial", merge_flags.partial,
                   "allow parts that cover a band of rows only (e.g. one tile's sample ranges)");
+  merge_flags.o_mm = merge->add_option("--max-memory-mb", merge_flags.max_memory_mb,
+                                       "memory budget for the merged image and one part at a time "
+                                       "(MiB; default half the machine's)");
 
   ExportFlags export_flags;
   CLI::App* exp = app.add_subcommand("export-leaves", "write every leaf box in world coordinates");

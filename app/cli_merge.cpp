@@ -5,6 +5,7 @@
 // copied bit for bit; a row that several sample ranges cover is their mean weighted by samples
 // (double sums, one rounding to float).
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -104,7 +105,9 @@ void check_coverage(const std::vector<Part>& parts, int row_begin, int row_end, 
 }  // namespace
 
 int run_merge(const MergeFlags& f) {
+  RemoveTemporariesOnSignal signals;  // an interrupted merge leaves no temporary behind
   if (f.parts.empty()) throw Error("merge needs part images");
+  memory_budget_flag(f.max_memory_mb, f.o_mm);  // a bad value is refused before any reading
   const ImageFormat out_format = image_format_of(f.out);
   if (out_format == ImageFormat::Unknown)
     throw Error(printable_path(f.out) + ": unsupported image format (use .pfm or .png)");
@@ -142,7 +145,30 @@ int run_merge(const MergeFlags& f) {
                 " (a tile is missing; --partial merges a band of rows)");
   check_coverage(parts, row_begin, row_end, begin, end);
 
+  // Every part's image against its description, from the headers alone, before anything is
+  // allocated for the pixels.
+  uint64_t largest_part = 0;
+  for (const Part& p : parts) {
+    int w = 0, h = 0;
+    read_image_size(p.path, w, h);
+    if (w != p.info.width || h != p.info.rows)
+      throw Error("cannot merge: " + printable_path(p.path) + " is " + std::to_string(w) + "x" +
+                  std::to_string(h) + ", its description says " + std::to_string(p.info.width) +
+                  "x" + std::to_string(p.info.rows));
+    largest_part = std::max(largest_part, uint64_t(w) * uint64_t(h));
+  }
   const int width = parts.front().info.width, height = row_end - row_begin;  // of the band
+  // The memory budget: the merged band (a float and a double sum a channel), one part image at
+  // a time, and the PNG's bytes.
+  const uint64_t band = uint64_t(width) * uint64_t(height);
+  const uint64_t need = band * 3 * (sizeof(float) + sizeof(double)) + band * 4 +
+                        largest_part * 3 * sizeof(float) + uint64_t(height) * sizeof(int);
+  const double budget = memory_budget_flag(f.max_memory_mb, f.o_mm);
+  if (double(need) > budget * 1048576.0)
+    throw Error("cannot merge: the " + std::to_string(width) + "x" + std::to_string(height) +
+                " image needs " + mib_text(double(need)) + ", over the memory budget of " +
+                mib_text(budget * 1048576.0) + " (--max-memory-mb " +
+                std::to_string(int64_t(std::ceil(double(need) / 1048576.0))) + " would fit)");
   const size_t row_floats = size_t(width) * 3;
   std::vector<float> out(row_floats * size_t(height), 0.0f);
   std::vector<double> sums(row_floats * size_t(height), 0.0);
@@ -179,6 +205,7 @@ int run_merge(const MergeFlags& f) {
   const PartInfo& first = parts.front().info;
   const nlohmann::json frame = first.render.value("frame", nlohmann::json::object());
   const Aov aov = parse_enum(kAovNames, frame.value("aov", std::string("beauty")), "aov");
+  OutputGroup outputs;  // the image and its description together, or neither
   write_image(f.out, out, width, height, png_scale_for(aov, first.exposure, out));
   if (is_linear_image(out_format)) {  // the merged image is itself a part: it merges again
     PartInfo m = first;
@@ -206,6 +233,7 @@ int run_merge(const MergeFlags& f) {
       if (p.info.device != m.device) m.device = "mixed";
     write_part_info(part_info_path(f.out), m);
   }
+  outputs.commit();
   std::cerr << "merged " << parts.size() << " parts into " << width << "x" << height;
   if (height != parts.front().info.height)
     std::cerr << " (rows " << row_begin << ".." << row_end - 1 << " of "

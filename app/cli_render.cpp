@@ -50,6 +50,7 @@ extern "C" void on_interrupt(int sig) {
     const char* msg = g_phase.load() == 0
                           ? "\noctocloud: interrupted before rendering; nothing written\n"
                           : "\noctocloud: interrupted again; exiting at once\n";
+    remove_temporaries_now();  // a file being written is left half-done: remove it
     ssize_t ignored = ::write(2, msg, std::strlen(msg));
     (void)ignored;
     ::_exit(128 + (sig == SIGTERM ? 2 : sig));  // 130 for both
@@ -290,6 +291,8 @@ int run_render(const RenderFlags& f) {
   std::string out = job.out;  // the image being rendered (a turntable's current frame)
   int frame_index = 0;
   auto write_outputs = [&](bool interrupted, bool checkpoint) {
+    // The image, its part description and the stats land together or not at all.
+    OutputGroup outputs;
     const uint32_t spp = renderer->samples_done();
     renderer->film().read_mean(rgb);
     const float png_scale = png_scale_for(job.frame.aov, job.exposure, rgb);
@@ -371,6 +374,7 @@ int run_render(const RenderFlags& f) {
           s.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
       write_file_atomic(job.stats, text.data(), text.size());
     }
+    outputs.commit();
     return sps;
   };
 
@@ -411,7 +415,8 @@ int run_render(const RenderFlags& f) {
     }
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     bar.finish();
-    interrupted = g_signals.load() > 0;
+    // A signal during the last pass interrupts nothing: the render is complete.
+    interrupted = g_signals.load() > 0 && renderer->samples_done() < spp_todo;
     sps = write_outputs(interrupted, false);
     if (!frames.video) std::cout << out << "\n";
   }

@@ -12,6 +12,7 @@
 #include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <exception>
@@ -72,7 +73,27 @@ void write_exr(const std::string& path, const std::vector<float>& rgb, int width
   write_file_atomic(path, out.data().data(), out.data().size());
 }
 
+void read_exr_size(const std::string& path, int& width, int& height) {
+  uint64_t size = 0;
+  ::close(open_regular_file(path, &size));  // the input layer: a regular file only
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow();
+    const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+    if (w < 1 || h < 1 || w > 65536 || h > 65536)
+      throw Error(printable_path(path) + ": OpenEXR data window of " + std::to_string(w) + "x" +
+                  std::to_string(h) + " pixels (at most 65536 a side)");
+    width = int(w);
+    height = int(h);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(printable_path(path) + ": cannot read OpenEXR: " + e.what());
+  }
+}
+
 std::vector<float> read_exr(const std::string& path, int& width, int& height) {
+  read_exr_size(path, width, height);  // regular file, sane size, before any allocation
   try {
     Imf::InputFile file(path.c_str());
     const Imath::Box2i dw = file.header().dataWindow();
@@ -99,6 +120,10 @@ void write_exr(const std::string& path, const std::vector<float>&, int, int) {
   throw Error(printable_path(path) +
               ": this build has no OpenEXR (install libopenexr-dev and "
               "rebuild), use .pfm for linear output");
+}
+
+void read_exr_size(const std::string& path, int&, int&) {
+  throw Error(printable_path(path) + ": this build has no OpenEXR");
 }
 
 std::vector<float> read_exr(const std::string& path, int&, int&) {

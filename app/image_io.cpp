@@ -2,6 +2,7 @@
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb/stb_image_write.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,8 +17,6 @@
 #include "render/film.h"
 
 namespace oc {
-
-namespace {}  // namespace
 
 void write_png_rgba(const std::string& path, const uint8_t* rgba, int width, int height) {
   // Encoded in memory (stb's file writer ignores write errors), then written atomically.
@@ -42,30 +41,52 @@ void write_pfm(const std::string& path, const std::vector<float>& rgb, int width
   f.commit();
 }
 
-std::vector<float> read_pfm(const std::string& path, int& width, int& height) {
-  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw Error(path + ": cannot open");
+namespace {
+
+// Opens a PFM through the input layer (a regular file only: a FIFO or /dev/zero is refused at
+// once) and reads its header: sizes checked, the pixels' bytes there before any allocation.
+// Leaves the stream at the first pixel; big_endian from the scale's sign.
+std::unique_ptr<FILE, int (*)(FILE*)> open_pfm(const std::string& path, int& width, int& height,
+                                               bool& big_endian) {
+  const std::string name = printable_path(path);
+  uint64_t size = 0;
+  const int fd = open_regular_file(path, &size);
+  std::unique_ptr<FILE, int (*)(FILE*)> f(::fdopen(fd, "rb"), &std::fclose);
+  if (!f) {
+    ::close(fd);
+    throw Error(name + ": cannot open");
+  }
   char magic[3] = {0, 0, 0};
   double scale = 0.0;
   if (std::fscanf(f.get(), "%2s %d %d %lf", magic, &width, &height, &scale) != 4 ||
-      std::strcmp(magic, "PF") != 0 || width < 1 || height < 1 || width > 65536 || height > 65536)
-    throw Error(path + ": not a colour PFM");
+      std::strcmp(magic, "PF") != 0 || width < 1 || height < 1 || width > 65536 || height > 65536 ||
+      !std::isfinite(scale) || scale == 0.0)
+    throw Error(name + ": not a colour PFM");
   std::fgetc(f.get());  // the single whitespace after the scale
-  {                     // the pixels must be there before they are allocated
-    const long data = std::ftell(f.get());
-    if (data < 0 || std::fseek(f.get(), 0, SEEK_END) != 0) throw Error(path + ": cannot seek");
-    const long size = std::ftell(f.get());
-    if (size < data ||
-        uint64_t(size - data) < uint64_t(width) * uint64_t(height) * 3u * sizeof(float))
-      throw Error(path + ": truncated PFM");
-    std::fseek(f.get(), data, SEEK_SET);
-  }
+  const long data = std::ftell(f.get());
+  if (data < 0 || size < uint64_t(data) ||
+      size - uint64_t(data) < uint64_t(width) * uint64_t(height) * 3u * sizeof(float))
+    throw Error(name + ": truncated PFM");
+  big_endian = scale > 0.0;
+  return f;
+}
+
+}  // namespace
+
+void read_pfm_size(const std::string& path, int& width, int& height) {
+  bool big_endian = false;
+  open_pfm(path, width, height, big_endian);
+}
+
+std::vector<float> read_pfm(const std::string& path, int& width, int& height) {
+  bool big_endian = false;
+  auto f = open_pfm(path, width, height, big_endian);
   std::vector<float> rgb(size_t(width) * size_t(height) * 3);
   for (int j = height - 1; j >= 0; --j)
     if (std::fread(rgb.data() + size_t(j) * size_t(width) * 3, sizeof(float), size_t(width) * 3,
                    f.get()) != size_t(width) * 3)
-      throw Error(path + ": truncated PFM");
-  if (scale > 0.0) {  // big endian
+      throw Error(printable_path(path) + ": truncated PFM");
+  if (big_endian) {
     for (float& v : rgb) {
       uint32_t u;
       std::memcpy(&u, &v, 4);
@@ -124,6 +145,17 @@ void write_image(const std::string& path, const std::vector<float>& rgb, int wid
       break;
     default:
       throw Error(printable_path(path) + ": unsupported image format (use .png, .pfm or .exr)");
+  }
+}
+
+void read_image_size(const std::string& path, int& width, int& height) {
+  switch (image_format_of(path)) {
+    case ImageFormat::Pfm:
+      return read_pfm_size(path, width, height);
+    case ImageFormat::Exr:
+      return read_exr_size(path, width, height);
+    default:
+      throw Error(printable_path(path) + ": unsupported image format (use .pfm or .exr)");
   }
 }
 

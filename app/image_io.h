@@ -15,11 +15,14 @@ void write_png_rgba(const std::string& path, const uint8_t* rgba, int width, int
 void write_pfm(const std::string& path, const std::vector<float>& rgb, int width, int height);
 // Reads a colour PFM back (rows returned top to bottom). Throws oc::Error.
 std::vector<float> read_pfm(const std::string& path, int& width, int& height);
+// The size of a PFM from its header (its pixels' bytes checked to be there), nothing allocated.
+void read_pfm_size(const std::string& path, int& width, int& height);
 // Linear RGB floats to OpenEXR (float R, G, B channels, unclamped; app/image_exr.cpp). Throws
 // oc::Error, also "this build has no OpenEXR" where it was not found at build time.
 void write_exr(const std::string& path, const std::vector<float>& rgb, int width, int height);
 // Reads R, G, B of an OpenEXR file as floats, rows top to bottom (tests). Throws oc::Error.
 std::vector<float> read_exr(const std::string& path, int& width, int& height);
+void read_exr_size(const std::string& path, int& width, int& height);  // from its header
 bool have_openexr();  // whether this build writes .exr
 // Linear RGB to sRGB-encoded RGBA8 (values clamped to [0, 1] after multiplying by scale).
 std::vector<uint8_t> linear_to_srgb8(const std::vector<float>& rgb, float scale);
@@ -40,6 +43,8 @@ void write_image(const std::string& path, const std::vector<float>& rgb, int wid
 // Reads a linear image back by extension (.pfm), RGB floats, rows top to bottom. Throws
 // oc::Error for formats that cannot be read back and for bad files.
 std::vector<float> read_image(const std::string& path, int& width, int& height);
+// A linear image's size from its header alone (.pfm, .exr), before its pixels are allocated.
+void read_image_size(const std::string& path, int& width, int& height);
 
 // The scale a PNG of an image gets: the exposure for the beauty, 1 for transmittance, and for
 // counts and optical depths 1 / the image's largest value (grey, the largest white).

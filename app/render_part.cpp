@@ -1,5 +1,9 @@
 #include "app/render_part.h"
 
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -12,6 +16,9 @@
 namespace oc {
 
 namespace {
+
+constexpr uint64_t kMaxPartInfoBytes = uint64_t(16) << 20;  // a description is a few KiB
+constexpr int64_t kMaxImageSide = 65536;                    // as the image readers allow
 
 using nlohmann::json;
 
@@ -74,6 +81,34 @@ T field(const json& j, const char* key, const std::string& path) {
   } catch (const json::exception&) {
     throw Error(printable_path(path) + ": '" + key + "' has the wrong type");
   }
+}
+
+// An integer JSON value in [lo, hi] (a float, a string or one out of range is refused by name).
+int64_t integer_value(const json& v, const char* key, const std::string& path, int64_t lo,
+                      int64_t hi) {
+  int64_t x = 0;
+  if (v.is_number_unsigned()) {
+    const uint64_t u = v.get<uint64_t>();
+    if (u > uint64_t(INT64_MAX))
+      x = INT64_MAX;
+    else
+      x = int64_t(u);
+  } else if (v.is_number_integer()) {
+    x = v.get<int64_t>();
+  } else {
+    throw Error(printable_path(path) + ": '" + key + "' must be an integer");
+  }
+  if (x < lo || x > hi)
+    throw Error(printable_path(path) + ": '" + key + "' is " + std::to_string(x) + ", outside " +
+                std::to_string(lo) + ".." + std::to_string(hi));
+  return x;
+}
+
+int64_t integer_field(const json& j, const char* key, const std::string& path, int64_t lo,
+                      int64_t hi) {
+  if (!j.contains(key))
+    throw Error(printable_path(path) + ": not an octocloud part description (no '" + key + "')");
+  return integer_value(j.at(key), key, path, lo, hi);
 }
 
 }  // namespace
@@ -167,36 +202,37 @@ void write_part_info(const std::string& path, const PartInfo& p) {
 }
 
 PartInfo read_part_info(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0 && errno == ENOENT)
     throw Error(printable_path(path) +
                 ": cannot open the part description (a part is rendered with --tile or "
                 "--spp-range, which write IMAGE.json beside the image)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (text.str().size() > (16u << 20)) throw Error(printable_path(path) + ": too large");
+  // The input layer: a regular file only (a FIFO would block, /dev/zero never end), its size
+  // checked before it is read.
+  const std::string text = read_small_file(path, kMaxPartInfoBytes, "part description");
   json j;
   try {
-    j = json::parse(text.str());
+    j = json::parse(text);
   } catch (const json::exception&) {
     throw Error(printable_path(path) + ": not JSON");
   }
   if (!j.is_object() || !j.contains("octocloud_part"))
     throw Error(printable_path(path) + ": not an octocloud part description");
   PartInfo p;
-  p.width = field<int>(j, "width", path);
-  p.height = field<int>(j, "height", path);
-  p.row_begin = field<int>(j, "row_begin", path);
-  p.rows = field<int>(j, "rows", path);
-  const auto tile = field<std::vector<int>>(j, "tile", path);
-  const auto range = field<std::vector<uint32_t>>(j, "spp_range", path);
-  if (tile.size() != 2 || range.size() != 2)
+  // Every count as a 64-bit integer within its range before any sum of two is formed.
+  p.width = int(integer_field(j, "width", path, 1, kMaxImageSide));
+  p.height = int(integer_field(j, "height", path, 1, kMaxImageSide));
+  p.row_begin = int(integer_field(j, "row_begin", path, 0, kMaxImageSide - 1));
+  p.rows = int(integer_field(j, "rows", path, 1, kMaxImageSide));
+  const json& tile = j.contains("tile") ? j["tile"] : json();
+  const json& range = j.contains("spp_range") ? j["spp_range"] : json();
+  if (!tile.is_array() || !range.is_array() || tile.size() != 2 || range.size() != 2)
     throw Error(printable_path(path) + ": 'tile' and 'spp_range' must be pairs");
-  p.tile_index = tile[0];
-  p.tile_count = tile[1];
-  p.spp_begin = range[0];
-  p.spp_end = range[1];
-  p.spp_asked_end = field<uint32_t>(j, "spp_asked_end", path);
+  p.tile_index = int(integer_value(tile[0], "tile", path, -1, kMaxImageSide));
+  p.tile_count = int(integer_value(tile[1], "tile", path, 0, kMaxImageSide));
+  p.spp_begin = uint32_t(integer_value(range[0], "spp_range", path, 0, UINT32_MAX));
+  p.spp_end = uint32_t(integer_value(range[1], "spp_range", path, 0, UINT32_MAX));
+  p.spp_asked_end = uint32_t(integer_field(j, "spp_asked_end", path, 0, UINT32_MAX));
   p.dropped_samples = field<double>(j, "dropped_samples", path);
   p.exposure = field<float>(j, "exposure", path);
   p.backend = field<std::string>(j, "backend", path);
@@ -204,8 +240,8 @@ PartInfo read_part_info(const std::string& path) {
   if (!j.contains("render") || !j["render"].is_object())
     throw Error(printable_path(path) + ": not an octocloud part description (no 'render')");
   p.render = j["render"];
-  if (p.width < 1 || p.height < 1 || p.width > 65536 || p.height > 65536 || p.row_begin < 0 ||
-      p.rows < 1 || p.row_begin + p.rows > p.height || p.spp_end < p.spp_begin)
+  if (int64_t(p.row_begin) + int64_t(p.rows) > int64_t(p.height) || p.spp_end < p.spp_begin ||
+      p.spp_asked_end < p.spp_end)
     throw Error(printable_path(path) + ": inconsistent sizes, rows or sample range");
   return p;
 }

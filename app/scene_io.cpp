@@ -91,33 +91,7 @@ void check_keys(const json& obj, const std::string& where,
 constexpr uint64_t kMaxSceneBytes = uint64_t(16) << 20;
 
 void load_scene_file(const std::string& path_in, RenderJob& job) {
-  const std::string path = printable_path(path_in);
-  uint64_t size = 0;
-  int fd = -1;
-  try {
-    fd = open_regular_file(path_in, &size);  // a FIFO or a device is refused, never read
-  } catch (const Error& e) {
-    throw Error(std::string(e.what()) + " (scene file)");
-  }
-  std::string text;
-  {
-    struct Closer {
-      int fd;
-      ~Closer() { ::close(fd); }
-    } closer{fd};
-    if (size > kMaxSceneBytes) throw Error(path + ": scene file larger than 16 MiB");
-    char buf[65536];
-    for (;;) {
-      const ssize_t got = ::read(fd, buf, sizeof buf);
-      if (got < 0 && errno == EINTR) continue;
-      if (got < 0) throw Error(path + ": read error: " + std::strerror(errno));
-      if (got == 0) break;
-      if (text.size() + size_t(got) > kMaxSceneBytes)
-        throw Error(path + ": scene file larger than 16 MiB");
-      text.append(buf, size_t(got));
-    }
-  }
-  load_scene_text(text, path_in, job);
+  load_scene_text(read_small_file(path_in, kMaxSceneBytes, "scene file"), path_in, job);
 }
 
 void load_scene_text(const std::string& text, const std::string& path_in, RenderJob& job) {

@@ -41,3 +41,11 @@ if(TARGET oc_viewer)
   target_link_libraries(oc_wireframe_bench PRIVATE oc_viewer)
   target_compile_definitions(oc_wireframe_bench PRIVATE OC_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 endif()
+
+# The viewer's resolution-change latency through its builder thread and the renderer, no window
+# (app/viewer_core is built wherever the viewer's logic is).
+if(TARGET oc_viewer_core)
+  add_executable(oc_res_change_bench viewer/res_change_bench.cpp)
+  target_link_libraries(oc_res_change_bench PRIVATE oc_viewer_core oc_app)
+  target_compile_definitions(oc_res_change_bench PRIVATE OC_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+endif()

@@ -93,6 +93,35 @@ int open_regular_file(const std::string& path, uint64_t* size) {
   return fd;
 }
 
+std::string read_small_file(const std::string& path, uint64_t max_bytes, const std::string& what) {
+  const std::string name = printable_path(path);
+  uint64_t size = 0;
+  int fd = -1;
+  try {
+    fd = open_regular_file(path, &size);  // a FIFO or a device is refused, never read
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (" + what + ")");
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  const std::string too_large = name + ": " + what + " larger than " + mib_text(double(max_bytes));
+  if (size > max_bytes) throw Error(too_large);
+  std::string text;
+  text.reserve(size_t(size));
+  char buf[65536];
+  for (;;) {
+    const ssize_t got = ::read(fd, buf, sizeof buf);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) throw Error(name + ": read error: " + std::strerror(errno));
+    if (got == 0) break;
+    if (text.size() + size_t(got) > max_bytes) throw Error(too_large);
+    text.append(buf, size_t(got));
+  }
+  return text;
+}
+
 std::string mib_text(double bytes) {
   std::ostringstream s;
   s.precision(bytes < 10 * 1048576.0 ? 2 : 0);

@@ -34,6 +34,12 @@ constexpr uint64_t kMaxGzipRatio = 100;
 // Returns the file descriptor (the caller closes it) and the file's size.
 int open_regular_file(const std::string& path, uint64_t* size);
 
+// A whole small text file (a scene file, a part description) through open_regular_file: its
+// size is checked before anything is read, and no more than max_bytes are ever read (a file
+// that grows while read is refused too). `what` names the kind of file in messages ("scene
+// file"). Throws oc::Error.
+std::string read_small_file(const std::string& path, uint64_t max_bytes, const std::string& what);
+
 // "12.0 MiB" (for messages).
 std::string mib_text(double bytes);
 

@@ -33,6 +33,9 @@ endif()
 # --turntable: frames written and equal to stills where they must be, bad input refused.
 add_test(NAME cli.turntable COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/turntable_test.sh
          $<TARGET_FILE:octocloud> $<TARGET_FILE:oc_image_diff> ${PROJECT_SOURCE_DIR}/assets)
+# The input and output layers (merge's part descriptions, long names, links, modes, signals).
+add_test(NAME cli.reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reliability_test.sh
+         $<TARGET_FILE:octocloud> ${PROJECT_SOURCE_DIR}/assets)
 # The real ffmpeg's encode: skipped (exit 77, shown by ctest as skipped) where ffmpeg is not
 # installed, since it is optional (scripts/commands.txt).
 add_test(NAME cli.turntable_mp4 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/turntable_test.sh

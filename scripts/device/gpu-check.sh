@@ -28,8 +28,9 @@ nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | 
 step gpu-tests "$bin/oc_gpu_tests"
 san=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null || true)
 if [ -n "$san" ]; then
-  # The GPU octree build inside render (opt-in until it has passed here: app/backend_octree.h).
-  step memcheck-gpu-build env OC_OCTREE_BUILD=gpu "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 64x48 --spp 4 --out "$out/sanitizer-gpu-build.png"
+  # The renderer with the GPU octree build (the default with --backend cuda: app/backend_octree.h).
+  # The GPU octree build is the default with --backend cuda; the CPU builder on request.
+  step memcheck-cpu-build env OC_OCTREE_BUILD=cpu "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 64x48 --spp 4 --out "$out/sanitizer-cpu-build.png"
   step memcheck "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 64x48 --spp 4 --out "$out/sanitizer.png"
   step memcheck-cache "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --light-cache on --size 64x48 --spp 4 --out "$out/sanitizer-cache.png"
   step memcheck-physical "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --scene assets/scenes/bunny-cloud.json --res 0.04 --size 64x48 --spp 4 --out "$out/sanitizer-physical.png"

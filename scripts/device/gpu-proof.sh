@@ -6,6 +6,9 @@
 #   2. oc_light_cache_bench --backend cuda: dragon r = 0.004, shell and solid, every level
 #   3. the split renders on CUDA (tests/cli/split_merge_test.sh, OC_SPLIT_BACKEND=cuda)
 #   4. bench/scaling.py --backend cuda (a short series unless SCALING_FULL=1)
+#   5. the viewer's resolution-change latency (oc_res_change_bench): full dragon, shell and
+#      solid, the GPU octree build against the CPU builder
+#   6. the same on the 13.9 M-triangle dragon (scripts/make-big-dragon.py, made there)
 #   here:  scripts/device/stage.sh build
 #   there: scripts/device/gpu-proof.sh [BIN_DIR, default .device] [STEPS, default 1234]
 set -uo pipefail
@@ -55,6 +58,22 @@ case $steps in *4*)
   [ "${SCALING_FULL:-0}" = 1 ] && res=0.03,0.02,0.014,0.01,0.007,0.005,0.0035,0.0025,0.0018,0.00125,0.0009
   PYTHONUNBUFFERED=1 run_step scaling-cuda "${SCALING_LIMIT:-100}" python3 bench/scaling.py --backend cuda --bin-dir "$bin" \
     --res "$res" --out-dir "$logs/scaling"
+  ;;
+esac
+case $steps in *5*)
+  for fill in shell solid; do
+    run_step "res-change-$fill-gpu" 90 "$bin/oc_res_change_bench" --backend cuda --fill "$fill" \
+      --res 0.005,0.004,0.0035 --repeats 2
+    run_step "res-change-$fill-cpu" 90 "$bin/oc_res_change_bench" --backend cuda --fill "$fill" \
+      --res 0.005,0.004,0.0035 --repeats 1 --cpu-build
+  done
+  ;;
+esac
+case $steps in *6*)
+  big=/tmp/dragon-14m.ply
+  run_step make-big-dragon 120 python3 scripts/make-big-dragon.py "$big"
+  [ -f "$big" ] && run_step res-change-big-gpu 150 "$bin/oc_res_change_bench" --backend cuda --model "$big" \
+    --fill shell --res 0.005,0.004,0.0035 --repeats 1
   ;;
 esac
 tar -czf "$out/proof.tar.gz" -C "$out" proof

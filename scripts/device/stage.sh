@@ -13,7 +13,7 @@ dest=${2:-$root/.device}
 rm -rf "$dest"
 mkdir -p "$dest/lib"
 bins=(octocloud tests/oc_gpu_tests tests/oc_image_diff bench/oc_figures bench/oc_trav_bench
-  bench/oc_gpu_build_bench bench/oc_light_cache_bench bench/oc_scaling)
+  bench/oc_gpu_build_bench bench/oc_light_cache_bench bench/oc_scaling bench/oc_res_change_bench)
 for b in "${bins[@]}"; do
   [ -x "$build/$b" ] && cp "$build/$b" "$dest/"
 done

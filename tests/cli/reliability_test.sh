@@ -1,0 +1,155 @@
+#!/usr/bin/env bash
+# The input and output layers through the real binary (RELIABILITY.md): `merge` against corrupt,
+# blocking, endless and lying part descriptions (with its peak memory measured), its memory
+# budget; outputs that keep what the user had (links, modes, read-only files, long names);
+# temporaries removed on SIGINT and after a SIGKILL; all of a command's outputs or none.
+#   reliability_test.sh OCTOCLOUD ASSET_DIR
+set -u
+bin=$(realpath "$1")  # absolute: the test runs in its own folder
+assets=$(realpath "$2")
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp" || exit 1
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() {
+  fail=$((fail + 1))
+  echo "FAIL: $*"
+}
+small=(--model "$assets/bunny.obj" --res 0.05 --size 64x24 --spp 2 --backend cpu)
+# expect_error WHAT PATTERN CMD...: exit 1, one line on stderr matching PATTERN, within 20 s.
+expect_error() {
+  local what=$1 pattern=$2
+  shift 2
+  timeout 20 "$@" >out.txt 2>err.txt
+  local rc=$?
+  if [ $rc -eq 1 ] && [ "$(grep -c . err.txt)" -eq 1 ] && grep -qiE -- "$pattern" err.txt; then ok; else bad "$what: exit $rc, $(head -c 400 err.txt)"; fi
+}
+# peak_kb CMD...: runs CMD, prints its peak resident memory in KiB (from /proc, sampled).
+peak_kb() {
+  "$@" >/dev/null 2>&1 &
+  local pid=$! peak=0 kb
+  while kill -0 $pid 2>/dev/null; do
+    kb=$(awk '/^VmHWM:/ {print $2}' /proc/$pid/status 2>/dev/null)
+    [ -n "$kb" ] && [ "$kb" -gt "$peak" ] && peak=$kb
+    sleep 0.02
+  done
+  wait $pid
+  echo "$peak"
+}
+set_json() {  # set_json FILE KEY VALUE...: rewrites keys of a JSON object (values as JSON)
+  python3 - "$@" <<'EOF'
+import json, sys
+path = sys.argv[1]
+j = json.load(open(path))
+for k, v in zip(sys.argv[2::2], sys.argv[3::2]):
+    j[k] = json.loads(v)
+json.dump(j, open(path, "w"))
+EOF
+}
+
+"$bin" render "${small[@]}" --tile 0/2 --out t0.pfm >/dev/null 2>&1 || bad "tile 0"
+"$bin" render "${small[@]}" --tile 1/2 --out t1.pfm >/dev/null 2>&1 || bad "tile 1"
+cp t1.pfm.json t1.good.json
+
+# 1. Counts that overflow int: refused by range, no crash.
+set_json t1.pfm.json row_begin 1 rows 2147483647
+expect_error "rows overflowing int (--partial)" "'rows' is 2147483647, outside" "$bin" merge --partial --out m.pfm t1.pfm
+expect_error "rows overflowing int" "'rows' is 2147483647, outside" "$bin" merge --out m.pfm t0.pfm t1.pfm
+cp t1.good.json t1.pfm.json
+set_json t1.pfm.json rows 20000000000
+expect_error "rows beyond 64-bit int" "'rows' is 20000000000, outside" "$bin" merge --partial --out m.pfm t1.pfm
+cp t1.good.json t1.pfm.json
+set_json t1.pfm.json row_begin 20 rows 10
+expect_error "a band past the image" "inconsistent sizes" "$bin" merge --partial --out m.pfm t1.pfm
+cp t1.good.json t1.pfm.json
+
+# 2. Blocking and endless inputs: refused at once.
+mkfifo p.pfm
+cp t1.good.json p.pfm.json
+expect_error "a FIFO as the part" "FIFO" "$bin" merge --partial --out m.pfm p.pfm
+cp t1.pfm z.pfm
+ln -s /dev/zero z.pfm.json
+expect_error "the description linked to /dev/zero" "character device" "$bin" merge --partial --out m.pfm z.pfm
+cp t1.pfm q.pfm
+mkfifo q.pfm.json
+expect_error "a FIFO as the description" "FIFO" "$bin" merge --partial --out m.pfm q.pfm
+
+# 3. A description that claims a huge image: refused from the headers, before any allocation.
+cp t1.pfm big.pfm
+cp t1.good.json big.pfm.json
+set_json big.pfm.json width 16384 height 16384 row_begin 0 rows 16384 tile '[0, 1]'
+t0=$(date +%s%N)
+peak=$(peak_kb "$bin" merge --partial --out m.pfm big.pfm)
+ms=$((($(date +%s%N) - t0) / 1000000))
+"$bin" merge --partial --out m.pfm big.pfm 2>err.txt
+grep -q "is 64x12, its description says 16384x16384" err.txt && ok || bad "lying description: $(cat err.txt)"
+echo "a 64x12 part claiming 16384x16384: refused in $ms ms, peak $peak KiB"
+[ "$peak" -lt 65536 ] && [ "$ms" -lt 5000 ] && ok || bad "lying description took $ms ms and $peak KiB"
+
+# merge's memory budget names what would fit.
+expect_error "merge over its budget" "over the memory budget of .*--max-memory-mb 1 would fit" \
+  "$bin" merge --max-memory-mb 0.01 --out m.pfm t0.pfm t1.pfm
+expect_error "merge with a bad budget" "max-memory-mb must be a positive" "$bin" merge --max-memory-mb -3 --out m.pfm t0.pfm t1.pfm
+"$bin" merge --out m.pfm t0.pfm t1.pfm >/dev/null 2>&1 && [ -s m.pfm ] && [ -s m.pfm.json ] && ok || bad "the good merge"
+
+# 5. Long names: 250 bytes write; 260 are refused before any work.
+long=$(printf 'n%.0s' $(seq 1 246)).pfm
+"$bin" render "${small[@]}" --out "$long" >/dev/null 2>err.txt && [ -s "$long" ] && ok || bad "a 250-byte name: $(cat err.txt)"
+toolong=$(printf 'n%.0s' $(seq 1 256)).pfm
+t0=$(date +%s%N)
+expect_error "a 260-byte name" "file name is 260 bytes, longer than the 255" "$bin" render --model "$assets/bunny.obj" \
+  --res 0.004 --fill solid --size 640x480 --spp 64 --out "$toolong"
+[ $((($(date +%s%N) - t0) / 1000000)) -lt 3000 ] && ok || bad "the long name was refused only after the work"
+
+# 6. What the user had: a read-only file is refused up front; a link writes its target; hard
+# links are refused; the mode stays.
+echo keep >ro.pfm
+chmod 444 ro.pfm
+expect_error "a read-only target" "is read-only \(mode 0444\)" "$bin" render "${small[@]}" --out ro.pfm
+[ "$(cat ro.pfm)" = keep ] && ok || bad "the read-only file changed"
+echo old >real.pfm
+ln -s real.pfm link.pfm
+"$bin" render "${small[@]}" --out link.pfm >/dev/null 2>&1 || bad "render through a link"
+[ -L link.pfm ] && [ "$(head -c 2 real.pfm)" = PF ] && ok || bad "the link was replaced or its target not written"
+ln -s missing-target.pfm dangling.pfm
+"$bin" render "${small[@]}" --out dangling.pfm >/dev/null 2>&1 && [ -L dangling.pfm ] && [ -s missing-target.pfm ] && ok ||
+  bad "a dangling link was not completed"
+echo h >h1.pfm
+ln h1.pfm h2.pfm
+expect_error "a target with another hard link" "has 2 hard links" "$bin" render "${small[@]}" --out h1.pfm
+echo x >m640.pfm
+chmod 640 m640.pfm
+"$bin" render "${small[@]}" --out m640.pfm >/dev/null 2>&1
+[ "$(stat -c %a m640.pfm)" = 640 ] && [ "$(head -c 2 m640.pfm)" = PF ] && ok || bad "the mode was not kept: $(stat -c %a m640.pfm)"
+
+# 9. All outputs or none: a stats write that fails leaves no new image.
+if [ -w /dev/full ]; then
+  "$bin" render "${small[@]}" --out new.pfm --stats /dev/full >out.txt 2>err.txt
+  rc=$?
+  [ $rc -eq 1 ] && grep -q "/dev/full: write failed" err.txt && ok || bad "stats to a full device: exit $rc, $(tail -n 1 err.txt)"
+  [ ! -e new.pfm ] && ok || bad "the image was committed although the stats failed"
+fi
+
+# 4. Temporaries: SIGINT during export-leaves and merge removes them; a SIGKILL's is named and
+# removed by the next write to the same target.
+"$bin" export-leaves --model "$assets/bunny.obj" --res 0.0012 --out big.csv 2>err.txt &
+pid=$!
+for _ in $(seq 1 100); do ls -A | grep -q '^\.oc-.*\.tmp$' && break; sleep 0.05; done
+kill -INT $pid
+wait $pid
+rc=$?
+[ $rc -eq 130 ] && ! ls -A | grep -q '\.tmp$' && [ ! -e big.csv ] && ok || bad "SIGINT during export-leaves: exit $rc, left $(ls -A | grep tmp)"
+"$bin" export-leaves --model "$assets/bunny.obj" --res 0.0012 --out big.csv 2>err.txt &
+pid=$!
+for _ in $(seq 1 100); do ls -A | grep -q '^\.oc-.*\.tmp$' && break; sleep 0.05; done
+kill -KILL $pid
+wait $pid 2>/dev/null
+ls -A | grep -q '^\.oc-.*\.tmp$' && ok || bad "no temporary to find after SIGKILL (the test is void)"
+"$bin" export-leaves --model "$assets/bunny.obj" --res 0.05 --out big.csv 2>err.txt >/dev/null
+grep -q "removed .*\.oc-.*\.tmp .*a temporary file an earlier run that was stopped left for big.csv" err.txt && ! ls -A | grep -q '\.tmp$' &&
+  ok || bad "the stale temporary was not removed and named: $(cat err.txt); $(ls -A | grep tmp)"
+
+echo "reliability: $pass passed, $fail failed"
+[ $fail -eq 0 ]
