@@ -387,6 +387,9 @@ int run_render(const RenderFlags& f) {
   const auto t_all = std::chrono::steady_clock::now();
   bool interrupted = false;
   double sps = 0;
+  // The light cache before the first pass, while an interrupt still ends the process at once:
+  // a SIGINT during a long cache build (nothing rendered yet) stops it there, not after it.
+  renderer->prepare_light_cache();
   g_phase = 1;  // from here an interrupt keeps the samples
   for (frame_index = 0; frame_index < frame_count && !interrupted; ++frame_index) {
     if (turntable) {

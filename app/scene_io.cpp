@@ -90,6 +90,8 @@ void check_keys(const json& obj, const std::string& where,
 // Scene files are small; anything larger is not a scene.
 constexpr uint64_t kMaxSceneBytes = uint64_t(16) << 20;
 
+json parse_without_duplicate_keys(const std::string& text, const std::string& path);
+
 void load_scene_file(const std::string& path_in, RenderJob& job) {
   load_scene_text(read_small_file(path_in, kMaxSceneBytes, "scene file"), path_in, job);
 }
@@ -98,7 +100,7 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
   const std::string path = printable_path(path_in);
   json j;
   try {
-    j = json::parse(text);
+    j = parse_without_duplicate_keys(text, path);
   } catch (const json::exception& e) {
     throw Error(path + ": not valid JSON: " + e.what());
   }
@@ -273,6 +275,49 @@ void parse_size(const std::string& text, int& width, int& height) {
   if (width < 1 || height < 1 || width > 16384 || height > 16384) throw bad();
 }
 
+// A scene file whose object names a key twice is refused naming it (JSON parsers keep the last
+// silently, so one of the two values would be lost without a word).
+json parse_without_duplicate_keys(const std::string& text, const std::string& path) {
+  std::vector<std::vector<std::string>> keys;  // the keys seen, per open object
+  std::vector<std::string> where;              // the key path, for the message
+  std::string last_key, duplicate;
+  const json::parser_callback_t check = [&](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        keys.emplace_back();
+        where.push_back(last_key);
+        break;
+      case json::parse_event_t::object_end:
+        if (!keys.empty()) keys.pop_back();
+        if (!where.empty()) where.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        last_key = parsed.get<std::string>();
+        if (!keys.empty()) {
+          auto& seen = keys.back();
+          if (duplicate.empty() && std::find(seen.begin(), seen.end(), last_key) != seen.end()) {
+            std::string full;
+            for (size_t i = 1; i < where.size(); ++i) full += where[i] + ".";
+            duplicate = full + last_key;
+          }
+          seen.push_back(last_key);
+        }
+        break;
+      }
+      case json::parse_event_t::array_start:
+        last_key.clear();
+        break;
+      default:
+        break;
+    }
+    return true;
+  };
+  json j = json::parse(text, check);
+  if (!duplicate.empty())
+    throw Error(path + ": key '" + duplicate + "' is given twice (which one was meant?)");
+  return j;
+}
+
 void validate_job(const RenderJob& job) {
   const Camera& c = job.camera;
   const Vec3d f = Vec3d(c.target) - Vec3d(c.eye);
@@ -289,6 +334,21 @@ void validate_job(const RenderJob& job) {
   if (!(s.alpha >= 0.0f && s.alpha <= 1.0f)) throw Error("alpha must be in [0, 1]");
   if (!(s.threshold >= 0.0f && s.threshold < 1.0f)) throw Error("threshold must be in [0, 1)");
   if (!(s.light_radius >= 0.0f)) throw Error("light radius must be >= 0");
+  // Physically meaningless values: light adds energy, surfaces reflect at most what arrives.
+  const auto channels_in = [](const Vec3& v, float lo, float hi) {
+    for (int k = 0; k < 3; ++k)
+      if (!(v[k] >= lo && v[k] <= hi)) return false;
+    return true;
+  };
+  if (!channels_in(s.light_intensity, 0.0f, 3.0e38f))
+    throw Error("light.intensity must be finite and >= 0 per channel");
+  if (!channels_in(s.sky, 0.0f, 3.0e38f)) throw Error("sky must be finite and >= 0 per channel");
+  if (!channels_in(s.ground_albedo, 0.0f, 1.0f))
+    throw Error("ground.albedo must be in [0, 1] per channel");
+  if (!channels_in(s.cloud_albedo, 0.0f, 1.0f))
+    throw Error("cloud.albedo must be in [0, 1] per channel");
+  if (s.sphere && !channels_in(s.sphere_tint, 0.0f, 1.0f))
+    throw Error("sphere.tint must be in [0, 1] per channel");
   if (s.sphere && !(s.sphere_radius > 0.0f)) throw Error("sphere radius must be > 0");
   if (s.sphere && !(s.sphere_ior >= 1.0f)) throw Error("sphere ior must be >= 1");
   if (s.max_bounces < 1 || s.max_bounces > 64) throw Error("max_bounces must be in [1, 64]");

@@ -17,7 +17,9 @@ step() {  # step NAME COMMAND...: runs, logs, records pass/fail
   local name=$1
   shift
   echo "=== $name: $*"
-  if "$@" >"$out/$name.log" 2>&1; then
+  local limit=${STEP_LIMIT:-150}
+  [ "$name" = gpu-tests ] && limit=${GPU_TESTS_LIMIT:-300}
+  if timeout -k 5 "$limit" "$@" >"$out/$name.log" 2>&1; then
     summary+=("PASS  $name")
   else
     summary+=("FAIL  $name (see $name.log)")
@@ -26,10 +28,16 @@ step() {  # step NAME COMMAND...: runs, logs, records pass/fail
 }
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee "$out/gpu.txt"
 step gpu-tests "$bin/oc_gpu_tests"
+# The GPU octree build's time on the full dragon (figures, not pass/fail; needs
+# assets/dragon_vrip.ply.gz carried).
+if [ -x "$bin/oc_gpu_build_bench" ] && [ -f assets/dragon_vrip.ply.gz ]; then
+  step gpu-build-bench "$bin/oc_gpu_build_bench" --model assets/dragon_vrip.ply.gz --res 0.005,0.002,0.001
+  step gpu-build-bench-coverage "$bin/oc_gpu_build_bench" --model assets/dragon_vrip.ply.gz --res 0.005,0.002 --coverage --repeats 10
+fi
 san=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null || true)
 if [ -n "$san" ]; then
-  # The renderer with the GPU octree build (the default with --backend cuda: app/backend_octree.h).
-  # The GPU octree build is the default with --backend cuda; the CPU builder on request.
+  # The renderer with the GPU octree build (the default with --backend cuda: app/backend_octree.h),
+  # and with the CPU builder on request.
   step memcheck-cpu-build env OC_OCTREE_BUILD=cpu "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 64x48 --spp 4 --out "$out/sanitizer-cpu-build.png"
   step memcheck "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 64x48 --spp 4 --out "$out/sanitizer.png"
   step memcheck-cache "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --light-cache on --size 64x48 --spp 4 --out "$out/sanitizer-cache.png"
@@ -40,12 +48,6 @@ if [ -n "$san" ]; then
   step racecheck "$san" --tool racecheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 32x24 --spp 2 --out "$out/racecheck.png"
 else
   summary+=("SKIP  compute-sanitizer not found")
-fi
-# The GPU octree build's time on the full dragon (figures, not pass/fail; needs
-# assets/dragon_vrip.ply.gz carried).
-if [ -x "$bin/oc_gpu_build_bench" ] && [ -f assets/dragon_vrip.ply.gz ]; then
-  step gpu-build-bench "$bin/oc_gpu_build_bench" --model assets/dragon_vrip.ply.gz --res 0.005,0.002,0.001
-  step gpu-build-bench-coverage "$bin/oc_gpu_build_bench" --model assets/dragon_vrip.ply.gz --res 0.005,0.002 --coverage --repeats 10
 fi
 step no-device env CUDA_VISIBLE_DEVICES= bash -c "! '$bin/octocloud' render --backend cuda --size 8x8 --spp 1 --out '$out/none.png'"
 if [ $# -gt 0 ]; then

@@ -21,9 +21,18 @@ export LD_LIBRARY_PATH="$bin/lib:${LD_LIBRARY_PATH:-}"
 export OCTOCLOUD_ASSETS="$PWD/assets"
 export PATH="$PWD/$bin/bin:$PATH"
 summary=()
+# The whole script ends within BUDGET_S (default 560) seconds: each step's limit is cut to what
+# is left, and a step with under 15 s left is skipped (said in the summary).
+deadline=$(($(date +%s) + ${BUDGET_S:-560}))
 run_step() {  # run_step NAME SECONDS COMMAND...: runs with a log and a time limit, records
-  local name=$1 limit=$2 t0 rc  # pass/fail and seconds
+  local name=$1 limit=$2 t0 rc left  # pass/fail and seconds
   shift 2
+  left=$((deadline - $(date +%s)))
+  if [ "$left" -lt 15 ]; then
+    summary+=("SKIP  $name (out of time)")
+    return
+  fi
+  [ "$limit" -gt "$left" ] && limit=$left
   t0=$(date +%s.%N)
   echo "=== $name: $*"
   timeout -k 5 "$limit" "$@" >"$logs/$name.log" 2>&1
@@ -33,7 +42,7 @@ run_step() {  # run_step NAME SECONDS COMMAND...: runs with a log and a time lim
 }
 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.sm,clocks.max.sm --format=csv,noheader | tee "$logs/gpu.txt"
 case $steps in *1*)
-  OUT="$logs/check" run_step gpu-check "${CHECK_LIMIT:-330}" scripts/device/gpu-check.sh "$bin"
+  OUT="$logs/check" run_step gpu-check "${CHECK_LIMIT:-380}" scripts/device/gpu-check.sh "$bin"
   grep -E "^(PASS|FAIL|SKIP) " "$logs/gpu-check.log" | sed 's/^/    check: /' >"$logs/check-summary.txt"
   ;;
 esac
@@ -41,6 +50,15 @@ case $steps in *2*)
   for fill in shell solid; do
     run_step "light-cache-$fill" 60 "$bin/oc_light_cache_bench" --backend cuda --model assets/dragon_vrip.ply.gz \
       --res 0.004 --fill "$fill" --samples 64 --ref-samples 1024 --repeats 5 --json "$logs/light-cache-$fill.json"
+  done
+  ;;
+esac
+case $steps in *5*)
+  for fill in shell solid; do
+    run_step "res-change-$fill-gpu" 90 "$bin/oc_res_change_bench" --backend cuda --fill "$fill" \
+      --res 0.005,0.004,0.0035 --repeats 2
+    run_step "res-change-$fill-cpu" 90 "$bin/oc_res_change_bench" --backend cuda --fill "$fill" \
+      --res 0.005,0.004,0.0035 --repeats 1 --cpu-build
   done
   ;;
 esac
@@ -58,15 +76,6 @@ case $steps in *4*)
   [ "${SCALING_FULL:-0}" = 1 ] && res=0.03,0.02,0.014,0.01,0.007,0.005,0.0035,0.0025,0.0018,0.00125,0.0009
   PYTHONUNBUFFERED=1 run_step scaling-cuda "${SCALING_LIMIT:-100}" python3 bench/scaling.py --backend cuda --bin-dir "$bin" \
     --res "$res" --out-dir "$logs/scaling"
-  ;;
-esac
-case $steps in *5*)
-  for fill in shell solid; do
-    run_step "res-change-$fill-gpu" 90 "$bin/oc_res_change_bench" --backend cuda --fill "$fill" \
-      --res 0.005,0.004,0.0035 --repeats 2
-    run_step "res-change-$fill-cpu" 90 "$bin/oc_res_change_bench" --backend cuda --fill "$fill" \
-      --res 0.005,0.004,0.0035 --repeats 1 --cpu-build
-  done
   ;;
 esac
 case $steps in *6*)

@@ -151,5 +151,31 @@ ls -A | grep -q '^\.oc-.*\.tmp$' && ok || bad "no temporary to find after SIGKIL
 grep -q "removed .*\.oc-.*\.tmp .*a temporary file an earlier run that was stopped left for big.csv" err.txt && ! ls -A | grep -q '\.tmp$' &&
   ok || bad "the stale temporary was not removed and named: $(cat err.txt); $(ls -A | grep tmp)"
 
+# 10. Scene files: duplicate keys and physically meaningless values are refused by name.
+printf '{"spp": 4, "spp": 8}' >dup.json
+expect_error "a duplicate key" "key 'spp' is given twice" "$bin" render --scene dup.json "${small[@]}" --out x.png
+printf '{"cloud": {"alpha": 0.3, "alpha": 0.4}}' >dup2.json
+expect_error "a duplicate nested key" "key 'cloud.alpha' is given twice" "$bin" render --scene dup2.json "${small[@]}" --out x.png
+printf '{"light": {"intensity": [1, -2, 1]}}' >neg.json
+expect_error "a negative light" "light.intensity must be finite and >= 0" "$bin" render --scene neg.json "${small[@]}" --out x.png
+printf '{"ground": {"albedo": [0.5, 1.5, 0.5]}}' >alb.json
+expect_error "a ground albedo over 1" "ground.albedo must be in \[0, 1\]" "$bin" render --scene alb.json "${small[@]}" --out x.png
+printf '{"cloud": {"albedo": [0.5, -0.1, 0.5]}}' >calb.json
+expect_error "a negative cloud albedo" "cloud.albedo must be in \[0, 1\]" "$bin" render --scene calb.json "${small[@]}" --out x.png
+
+# 8. SIGINT during a long light-cache build stops it at once (nothing rendered, nothing written).
+"$bin" render --model "$assets/bunny.obj" --res 0.002 --light-cache on --spp 1 --size 16x16 --backend cpu \
+  --out lc.png --stats lc.json >/dev/null 2>err.txt &
+pid=$!
+for _ in $(seq 1 200); do grep -q "^light:" err.txt && break; sleep 0.05; done
+sleep 0.5
+t0=$(date +%s%N)
+kill -INT $pid
+wait $pid
+rc=$?
+ms=$((($(date +%s%N) - t0) / 1000000))
+echo "SIGINT during the light cache: exit $rc after $ms ms"
+[ $rc -eq 130 ] && [ $ms -lt 2000 ] && [ ! -e lc.png ] && [ ! -e lc.json ] && ok || bad "SIGINT during the light cache: exit $rc after $ms ms"
+
 echo "reliability: $pass passed, $fail failed"
 [ $fail -eq 0 ]
