@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -121,7 +122,8 @@ int run_render(const RenderFlags& f) {
   const uint32_t spp_todo = range.end - range.begin;
   FramePattern frames;
   std::string ffmpeg;
-  if (turntable) {  // the pattern, the frame count and ffmpeg before any work
+  std::string frames_dir;  // a turntable's frames' folder to make before the first frame
+  if (turntable) {         // the pattern, the frame count and ffmpeg before any work
     if (f.turntable < 1 || f.turntable > kMaxTurntableFrames)
       throw Error("--turntable must be a number of frames between 1 and " +
                   std::to_string(kMaxTurntableFrames) + ", got " + std::to_string(f.turntable));
@@ -135,13 +137,22 @@ int run_render(const RenderFlags& f) {
                     "frames with --out frames/%04d.png");
       check_writable(job.out);
     } else {
-      // The frames' folder is created (frames/%04d.png into a new frames/).
+      // The frames' folder (frames/%04d.png into a new frames/) is made once the model and the
+      // octree are there, so that a failure before leaves nothing behind; here only its nearest
+      // existing ancestor is checked.
       const std::filesystem::path dir = std::filesystem::path(frame_path(frames, 0)).parent_path();
       std::error_code ec;
-      if (!dir.empty()) std::filesystem::create_directories(dir, ec);
-      if (ec)
-        throw Error(printable_path(dir.string()) +
-                    ": cannot create the frames' folder: " + ec.message());
+      if (!dir.empty() && !std::filesystem::exists(dir, ec)) {
+        std::filesystem::path up = dir;
+        while (!up.empty() && !std::filesystem::exists(up, ec)) up = up.parent_path();
+        const std::string have = up.empty() ? "." : up.string();
+        if (!std::filesystem::is_directory(have, ec) || ::access(have.c_str(), W_OK | X_OK) != 0)
+          throw Error(
+              printable_path(dir.string()) + ": cannot create the frames' folder in " +
+              printable_path(have) + ": " +
+              (std::filesystem::is_directory(have, ec) ? std::strerror(errno) : "not a folder"));
+        frames_dir = dir.string();
+      }
     }
   }
   {  // fail on an unwritable or unsupported output before the work; nothing is created yet
@@ -155,7 +166,7 @@ int run_render(const RenderFlags& f) {
         throw Error(printable_path(first) +
                     ": --tile and --spp-range write parts for `octocloud merge`, which adds linear "
                     "images: use a .pfm or .exr output");
-      check_writable(first);
+      if (frames_dir.empty()) check_writable(first);  // else its folder is not there yet
       if (part) check_writable(part_info_path(first));
     }
     if (!job.stats.empty()) check_writable(job.stats);
@@ -390,6 +401,13 @@ int run_render(const RenderFlags& f) {
   // The light cache before the first pass, while an interrupt still ends the process at once:
   // a SIGINT during a long cache build (nothing rendered yet) stops it there, not after it.
   renderer->prepare_light_cache();
+  if (!frames_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(frames_dir, ec);
+    if (ec)
+      throw Error(printable_path(frames_dir) +
+                  ": cannot create the frames' folder: " + ec.message());
+  }
   g_phase = 1;  // from here an interrupt keeps the samples
   for (frame_index = 0; frame_index < frame_count && !interrupted; ++frame_index) {
     if (turntable) {
