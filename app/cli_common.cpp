@@ -134,7 +134,8 @@ RenderJob make_job(const RenderFlags& f, const std::string& default_scene) {
   if (f.o_threshold && f.o_threshold->count()) job.scene.threshold = float(f.threshold);
   if (f.o_spp && f.o_spp->count()) {
     if (f.spp < 1 || f.spp > 100000000)
-      throw Error("--spp must be between 1 and 100000000, got " + std::to_string(f.spp));
+      throw Error("--spp must be between 1 and 100000000, got " +
+                  (f.o_spp->results().empty() ? std::to_string(f.spp) : f.o_spp->results().back()));
     job.spp = uint32_t(f.spp);
   }
   if (!f.size.empty()) parse_size(f.size, job.frame.width, job.frame.height);

@@ -47,9 +47,14 @@ class ObjParser {
   // One line without its '\n'; `offset` is the file offset of its first byte.
   void line(std::string_view s, uint64_t offset) {
     ++line_no_;
-    if (line_no_ == 1 && s.size() >= 3 && std::memcmp(s.data(), "\xEF\xBB\xBF", 3) == 0) {
-      s.remove_prefix(3);  // UTF-8 byte-order mark
-      offset += 3;
+    if (line_no_ == 1) {
+      if (s.size() >= 2 && ((uint8_t(s[0]) == 0xFF && uint8_t(s[1]) == 0xFE) ||
+                            (uint8_t(s[0]) == 0xFE && uint8_t(s[1]) == 0xFF)))
+        fail(path_, "is UTF-16 text (it starts with a UTF-16 byte-order mark): save it as UTF-8");
+      while (s.size() >= 3 && std::memcmp(s.data(), "\xEF\xBB\xBF", 3) == 0) {
+        s.remove_prefix(3);  // UTF-8 byte-order marks (an editor may have added two)
+        offset += 3;
+      }
     }
     // OBJ is a text format: a binary file would otherwise be read as lines of nothing.
     for (size_t i = 0; i < s.size(); ++i) {
@@ -66,6 +71,11 @@ class ObjParser {
     size_t k = i;
     while (k < s.size() && !blank(s[k])) ++k;
     const std::string_view key = s.substr(i, k - i);
+    // Every OBJ statement is ASCII: a line starting with another byte (a stray byte-order mark,
+    // another encoding) would otherwise be skipped, losing a vertex and shifting every index.
+    if (!key.empty() && uint8_t(key[0]) >= 0x80)
+      fail(path_, "line " + std::to_string(line_no_) + ": not an OBJ statement: '" +
+                      excerpt(key, 24) + "' (a stray byte-order mark or a non-UTF-8 encoding?)");
     if (key == "v") {
       vertex(s.substr(k));
     } else if (key == "f") {

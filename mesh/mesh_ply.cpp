@@ -288,6 +288,9 @@ class Input {
     if (compressed() && max_body() < limits_.max_bytes) {
       s << "compressed data inflates to more than " << kMaxGzipRatio << " times the file's "
         << file_size_ << " bytes (a gzip bomb?); refused after " << max_body() << " bytes";
+    } else if (max_body() < limits_.max_bytes) {
+      s << "has more data than its size of " << file_size_
+        << " bytes says (a file of /proc or /sys, or one growing while it is read): not read on";
     } else {
       s << "more than " << mib_text(double(limits_.max_bytes))
         << " of data, over the memory budget (--max-memory-mb)";

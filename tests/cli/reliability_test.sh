@@ -163,6 +163,20 @@ expect_error "a ground albedo over 1" "ground.albedo must be in \[0, 1\]" "$bin"
 printf '{"cloud": {"albedo": [0.5, -0.1, 0.5]}}' >calb.json
 expect_error "a negative cloud albedo" "cloud.albedo must be in \[0, 1\]" "$bin" render --scene calb.json "${small[@]}" --out x.png
 
+# 10. Messages that say what happened.
+expect_error "a huge --spp quoted as given" "got 9223372036854775808" "$bin" render --model "$assets/bunny.obj" --spp 9223372036854775808 --out x.png
+printf '\xef\xbb\xbf\xef\xbb\xbfv -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv -1 -1 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n' >bom2.obj
+"$bin" export-leaves --model bom2.obj --res 0.1 --out bom2.csv >/dev/null 2>err.txt && ok || bad "a doubled UTF-8 BOM: $(cat err.txt)"
+printf '\xff\xfev\x00 \x000\x00\n\x00' >utf16.obj
+expect_error "a UTF-16 OBJ" "is UTF-16 text" "$bin" export-leaves --model utf16.obj --res 0.1 --out u.csv
+printf 'v 0 0 0\n\xc3\xa9v 1 0 0\nv 0 1 0\nf 1 2 3\n' >enc.obj
+expect_error "a line starting with a non-ASCII byte" "line 2: not an OBJ statement" "$bin" export-leaves --model enc.obj --res 0.1 --out u.csv
+ln -s /proc/self/cmdline proc.ply
+expect_error "a .ply whose size reads as 0" "more data than its size of 0 bytes" "$bin" render --model proc.ply --out x.png
+mkdir -p frames-parent
+expect_error "a turntable of a missing model" "no such file" "$bin" render --model nope.obj --turntable 3 --out frames-parent/new/%03d.png
+[ ! -e frames-parent/new ] && ok || bad "a failed turntable left its frames' folder"
+
 # 8. SIGINT during a long light-cache build stops it at once (nothing rendered, nothing written).
 "$bin" render --model "$assets/bunny.obj" --res 0.002 --light-cache on --spp 1 --size 16x16 --backend cpu \
   --out lc.png --stats lc.json >/dev/null 2>err.txt &
