@@ -14,6 +14,9 @@ namespace oc {
 struct ReadLimits {
   uint64_t max_bytes = UINT64_MAX;       // bytes read, after decompression
   uint64_t max_mesh_bytes = UINT64_MAX;  // vertex positions + triangles held in memory
+  // What a vertex costs the budget: its float position (12 bytes), plus the double copy the
+  // octree build makes of it (normalize_mesh, 24 bytes) where the mesh is built into an octree.
+  uint64_t bytes_per_vertex = 12;
   double budget_mb = 0;                  // the --max-memory-mb these came from (messages), 0: none
 };
 
@@ -21,7 +24,9 @@ struct ReadLimits {
 // limit when lower), at least 256 MiB.
 double default_max_memory_mb();
 // Limits for a total memory budget (MiB): a mesh may take the whole budget (the octree is
-// checked against what is left), and no file is read past the budget's size in bytes.
+// checked against what is left), and no file is read past the budget's size in bytes. A vertex
+// is counted at 36 bytes (its position and the build's normalised copy), and the mesh's arrays
+// grow only as far as the budget allows (their capacity counted, and the copy while one grows).
 ReadLimits read_limits_for_budget(double max_memory_mb);
 ReadLimits default_read_limits();  // read_limits_for_budget(default_max_memory_mb())
 

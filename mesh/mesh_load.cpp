@@ -53,9 +53,41 @@ void append_polygon(Mesh& mesh, const uint32_t* indices, size_t count) {
   }
 }
 
+void make_room_slow(Mesh& mesh, bool vertex, const ReadLimits& limits, const std::string& path) {
+  const double budget = double(limits.max_mesh_bytes);
+  const double per_v = double(limits.bytes_per_vertex), per_t = 12.0;
+  const double cap_v = double(mesh.positions.capacity()), cap_t = double(mesh.triangles.capacity());
+  // The array that grows: its old block (being copied) and the new one, with the other array.
+  const double old_cap = vertex ? cap_v : cap_t, per = vertex ? per_v : per_t;
+  const double old_bytes = old_cap * (vertex ? double(sizeof(Vec3)) : per_t);
+  const double others = vertex ? cap_t * per_t : cap_v * per_v;
+  const double fit = std::floor((budget - others - old_bytes) / per);
+  const double want = std::max(1024.0, old_cap * 1.5);
+  const double size = double(vertex ? mesh.positions.size() : mesh.triangles.size());
+  const double grow = std::min(want, fit);
+  if (!(grow > size))
+    check_mesh_budget(path, uint64_t(vertex ? size + 1 : double(mesh.positions.size())),
+                      uint64_t(vertex ? double(mesh.triangles.size()) : size + 1), limits,
+                      "the mesh", true);
+  if (vertex)
+    mesh.positions.reserve(size_t(grow));
+  else
+    mesh.triangles.reserve(size_t(grow));
+}
+
 void check_mesh_budget(const std::string& path, uint64_t vertices, uint64_t triangles,
-                       const ReadLimits& limits, const char* what) {
-  const double bytes = double(vertices) * sizeof(Vec3) + double(triangles) * 12.0;
+                       const ReadLimits& limits, const char* what, bool growing) {
+  const double bytes =
+      double(vertices) * double(limits.bytes_per_vertex) + double(triangles) * 12.0;
+  if (growing && bytes <= double(limits.max_mesh_bytes)) {
+    // It fits as counted, but not with the arrays' growth: say what would.
+    std::ostringstream s;
+    s << path << ": " << what << " (" << vertices << " vertices, " << triangles
+      << " triangles so far) does not fit the memory budget of "
+      << mib_text(double(limits.max_mesh_bytes)) << " with room to grow";
+    if (limits.budget_mb > 0) s << " (--max-memory-mb " << limits.budget_mb << ")";
+    throw Error(s.str());
+  }
   if (bytes <= double(limits.max_mesh_bytes)) return;
   std::ostringstream s;
   s << path << ": " << what << " needs "
@@ -76,8 +108,7 @@ void FanBuilder::add(uint32_t index) {
       s << name_of(mesh_) << ": too many triangles (more than " << kMaxTriangles << ")";
       throw Error(s.str());
     }
-    if ((mesh_.positions.size() + t + 1) * 12u > limits_.max_mesh_bytes)
-      check_mesh_budget(name_of(mesh_), mesh_.positions.size(), t + 1, limits_, "the mesh");
+    make_room(mesh_, false, limits_, name_of(mesh_));
     mesh_.triangles.push_back({first_, prev_, index});
   }
   prev_ = index;

@@ -108,8 +108,7 @@ class ObjParser {
   void vertex(std::string_view rest) {
     const uint64_t number = mesh_.positions.size() + 1;  // 1-based, for messages
     if (number > std::numeric_limits<uint32_t>::max()) fail(path_, "too many vertices");
-    if ((number + mesh_.triangles.size()) * 12u > limits_.max_mesh_bytes)
-      detail::check_mesh_budget(path_, number, mesh_.triangles.size(), limits_, "the mesh");
+    detail::make_room(mesh_, true, limits_, path_);
     size_t i = 0;
     float xyz[3];
     for (int axis = 0; axis < 3; ++axis) {

@@ -40,7 +40,6 @@ constexpr size_t kInitialBuffer = size_t(1) << 14;  // ... and at first
 constexpr size_t kMaxHeaderLine = size_t(1) << 16;  // longest header line accepted
 constexpr size_t kMaxHeaderSize = size_t(1) << 20;  // header must end within this many bytes
 constexpr size_t kMaxAsciiToken = 512;              // longest ascii value accepted
-constexpr size_t kReserveCap = size_t(1) << 20;     // never reserve more elements up front
 
 enum class Type : uint8_t { kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kFloat32, kFloat64 };
 
@@ -534,19 +533,19 @@ class BodyReader {
         mesh_(mesh),
         swap_((h.format == Format::kBinaryLittle) != host_is_little_endian()),
         num_vertices_(h.elements[l.vertex].count),
-        fan_(mesh, in.limits()),
-        max_mesh_bytes_(in.limits().max_mesh_bytes) {}
+        fan_(mesh, in.limits()) {}
 
   void run() {
     for (size_t i = 0; i < h_.elements.size(); ++i) {
       const Element& e = h_.elements[i];
       if (e.props.empty()) continue;  // takes no space in any format
       const int role = i == l_.vertex ? kVertex : (i == l_.face ? kFace : kOther);
-      // An uncompressed file was checked to hold its counts (check_counts) and the mesh they
-      // imply to fit the budget: reserved whole. Compressed, the counts are not known good.
-      const uint64_t cap = in_.compressed() ? kReserveCap : e.count;
-      if (role == kVertex) mesh_.positions.reserve(std::min<uint64_t>(e.count, cap));
-      if (role == kFace) mesh_.triangles.reserve(std::min<uint64_t>(e.count, cap));
+      // The mesh the counts imply was checked to fit the budget (load_ply, before the body), so
+      // it is reserved whole, compressed or not: a header that lies costs at most the budget (and
+      // reserved pages that are never written are never resident). Faces of more than three
+      // vertices grow the triangles further, within the budget (make_room).
+      if (role == kVertex) mesh_.positions.reserve(e.count);
+      if (role == kFace) mesh_.triangles.reserve(e.count);
       if (h_.format == Format::kAscii)
         read_ascii(e, role);
       else
@@ -638,6 +637,7 @@ class BodyReader {
       } else if (role == kVertex) {
         const unsigned char* p = in_.data();
         for (uint64_t k = 0; k < n; ++k, p += record) {
+          detail::make_room(mesh_, true, in_.limits(), in_.path());
           mesh_.positions.emplace_back(float(load_real(p + ox, tx, swap_)),
                                        float(load_real(p + oy, ty, swap_)),
                                        float(load_real(p + oz, tz, swap_)));
@@ -680,13 +680,13 @@ class BodyReader {
         // the memory budget are checked as it does.
         if (v[0] != v[1] && v[1] != v[2] && v[0] != v[2]) {
           const uint64_t t = mesh_.triangles.size();
-          if (t >= detail::kMaxTriangles ||
-              (mesh_.positions.size() + t + 1) * 12u > max_mesh_bytes_) {
+          if (t >= detail::kMaxTriangles) {
             fan_.begin();  // the general rule, which throws the message
             fan_.add(v[0]);
             fan_.add(v[1]);
             fan_.add(v[2]);
           } else {
+            detail::make_room(mesh_, false, in_.limits(), in_.path());
             mesh_.triangles.push_back({v[0], v[1], v[2]});
           }
         }
@@ -717,7 +717,10 @@ class BodyReader {
     float xyz[3] = {0, 0, 0};
     for (uint64_t i = 0; i < e.count; ++i) {
       read_list_record(e, role, i, xyz);
-      if (role == kVertex) mesh_.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+      if (role == kVertex) {
+        detail::make_room(mesh_, true, in_.limits(), in_.path());
+        mesh_.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+      }
     }
   }
 
@@ -846,7 +849,10 @@ class BodyReader {
           if (indices) add_index(parse_int(t, e, i, prop), i);
         }
       }
-      if (role == kVertex) mesh_.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+      if (role == kVertex) {
+        detail::make_room(mesh_, true, in_.limits(), in_.path());
+        mesh_.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+      }
     }
   }
 
@@ -857,7 +863,6 @@ class BodyReader {
   const bool swap_;
   const uint64_t num_vertices_;
   detail::FanBuilder fan_;
-  const uint64_t max_mesh_bytes_;
 };
 
 }  // namespace

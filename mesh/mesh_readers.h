@@ -41,9 +41,21 @@ class FanBuilder {
   uint64_t n_ = 0;
 };
 
+// Room for one more vertex (or triangle) in the mesh's arrays, grown only as far as the budget
+// allows: the capacities of both arrays at their cost (limits.bytes_per_vertex a vertex, 12
+// bytes a triangle) plus the old array while it is copied must stay within max_mesh_bytes. Throws
+// the budget's message when not even one more fits.
+void make_room_slow(Mesh& mesh, bool vertex, const ReadLimits& limits, const std::string& path);
+inline void make_room(Mesh& mesh, bool vertex, const ReadLimits& limits, const std::string& path) {
+  if (vertex ? mesh.positions.size() < mesh.positions.capacity()
+             : mesh.triangles.size() < mesh.triangles.capacity())
+    return;
+  make_room_slow(mesh, vertex, limits, path);
+}
+
 // Throws "... the mesh needs more than N MiB, over the memory budget" when a mesh of `vertices`
 // positions and `triangles` triangles would exceed limits.max_mesh_bytes.
 void check_mesh_budget(const std::string& path, uint64_t vertices, uint64_t triangles,
-                       const ReadLimits& limits, const char* what);
+                       const ReadLimits& limits, const char* what, bool growing = false);
 
 }  // namespace oc::detail

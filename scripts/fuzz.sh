@@ -2,7 +2,7 @@
 # Runs one libFuzzer target for a fixed time from its seeds (tests/fuzz/seeds/<target>, plus the
 # matching bundled assets), after replaying every input that ever failed it
 # (tests/fuzz/regressions/<target>). Prints executions and findings; exit 1 on a finding.
-#   scripts/fuzz.sh obj|ply|ply_gz|scene SECONDS [BUILD_DIR (default build-asan)]
+#   scripts/fuzz.sh obj|ply|ply_gz|scene|part SECONDS [BUILD_DIR (default build-asan)]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 target=${1:?target}; seconds=${2:?seconds}; build=${3:-build-asan}

@@ -29,7 +29,7 @@ case "$kind" in
     cmake --build build-asan -j "$jobs"
     ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 900
     seconds=${FUZZ_SECONDS:-15}
-    for t in obj ply ply_gz scene; do
+    for t in obj ply ply_gz scene part; do
       "$root/scripts/fuzz.sh" "$t" "$seconds" build-asan
     done
     ;;

@@ -26,17 +26,13 @@ expect_error() {
   local rc=$?
   if [ $rc -eq 1 ] && [ "$(grep -c . err.txt)" -eq 1 ] && grep -qiE -- "$pattern" err.txt; then ok; else bad "$what: exit $rc, $(head -c 400 err.txt)"; fi
 }
-# peak_kb CMD...: runs CMD, prints its peak resident memory in KiB (from /proc, sampled).
+# peak_kb CMD...: runs CMD (its output to out.txt and err.txt), prints its peak resident memory
+# in KiB (getrusage of the waited child: exact, not sampled).
 peak_kb() {
-  "$@" >/dev/null 2>&1 &
-  local pid=$! peak=0 kb
-  while kill -0 $pid 2>/dev/null; do
-    kb=$(awk '/^VmHWM:/ {print $2}' /proc/$pid/status 2>/dev/null)
-    [ -n "$kb" ] && [ "$kb" -gt "$peak" ] && peak=$kb
-    sleep 0.02
-  done
-  wait $pid
-  echo "$peak"
+  python3 -c 'import resource, subprocess, sys
+with open("out.txt", "w") as o, open("err.txt", "w") as e:
+    subprocess.run(sys.argv[1:], stdout=o, stderr=e)
+print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)' "$@"
 }
 set_json() {  # set_json FILE KEY VALUE...: rewrites keys of a JSON object (values as JSON)
   python3 - "$@" <<'EOF'
@@ -83,7 +79,6 @@ set_json big.pfm.json width 16384 height 16384 row_begin 0 rows 16384 tile '[0, 
 t0=$(date +%s%N)
 peak=$(peak_kb "$bin" merge --partial --out m.pfm big.pfm)
 ms=$((($(date +%s%N) - t0) / 1000000))
-"$bin" merge --partial --out m.pfm big.pfm 2>err.txt
 grep -q "is 64x12, its description says 16384x16384" err.txt && ok || bad "lying description: $(cat err.txt)"
 echo "a 64x12 part claiming 16384x16384: refused in $ms ms, peak $peak KiB"
 [ "$peak" -lt 65536 ] && [ "$ms" -lt 5000 ] && ok || bad "lying description took $ms ms and $peak KiB"
@@ -150,6 +145,42 @@ ls -A | grep -q '^\.oc-.*\.tmp$' && ok || bad "no temporary to find after SIGKIL
 "$bin" export-leaves --model "$assets/bunny.obj" --res 0.05 --out big.csv 2>err.txt >/dev/null
 grep -q "removed .*\.oc-.*\.tmp .*a temporary file an earlier run that was stopped left for big.csv" err.txt && ! ls -A | grep -q '\.tmp$' &&
   ok || bad "the stale temporary was not removed and named: $(cat err.txt); $(ls -A | grep tmp)"
+
+# 7. --max-memory-mb bounds the peak: a mesh grows only within the budget (capacity and the copy
+# while an array grows counted, a vertex at 36 bytes with the build's normalised copy); the
+# peak stays within 10% of the budget plus 48 MiB (the binary, its libraries and the readers'
+# buffers; a refusal at once peaks at about 9 MiB).
+within() {  # within PEAK_KB BUDGET_MB
+  [ "$1" -le $(($2 * 1024 * 11 / 10 + 48 * 1024)) ]
+}
+# An OBJ of 2.5 M vertices (no counts to check first: it grows as read) at a budget of 64 MiB.
+awk 'BEGIN { for (i = 0; i < 2500000; ++i) printf "v %d %d %d\n", i % 1000, int(i / 1000) % 1000, int(i / 1000000); print "f 1 2 3" }' >grow.obj
+peak=$(peak_kb "$bin" export-leaves --model grow.obj --res 0.1 --max-memory-mb 64 --out g.csv)
+echo "a growing OBJ of 2.5 M vertices at --max-memory-mb 64: peak $((peak / 1024)) MiB, $(tail -n 1 err.txt)"
+grep -q "memory budget" err.txt && within "$peak" 64 && ok || bad "growing OBJ: peak $peak KiB, $(tail -n 1 err.txt)"
+peak=$(peak_kb "$bin" export-leaves --model grow.obj --res 0.1 --max-memory-mb 400 --out g.csv)
+echo "the same at --max-memory-mb 400: peak $((peak / 1024)) MiB, $(tail -n 1 err.txt)"
+[ -s g.csv ] && within "$peak" 400 && ok || bad "growing OBJ at 400: peak $peak KiB, $(tail -n 1 err.txt)"
+# One face of 3 M indices fanned into triangles (no count of them up front) at 32 MiB.
+python3 - <<'EOF'
+import struct
+n = 3_000_001  # odd: the first index, then pairs
+with open("fan.ply", "wb") as o:
+    o.write(b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+            b"property float z\nelement face 1\nproperty list int int vertex_indices\nend_header\n")
+    o.write(struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0))
+    o.write(struct.pack("<i", n) + struct.pack("<i", 0) + struct.pack("<2i", 1, 2) * ((n - 1) // 2))
+EOF
+peak=$(peak_kb "$bin" export-leaves --model fan.ply --res 0.1 --max-memory-mb 32 --out f.csv)
+echo "a face of 3 M indices at --max-memory-mb 32: peak $((peak / 1024)) MiB, $(tail -n 1 err.txt)"
+grep -q "memory budget" err.txt && within "$peak" 32 && ok || bad "fan face: peak $peak KiB, $(tail -n 1 err.txt)"
+# A 191-byte header declaring 10^9 vertices over a sparse 12 GiB file: refused at once.
+printf 'ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n' >sparse.ply
+truncate -s 12G sparse.ply
+t0=$(date +%s%N)
+expect_error "10^9 vertices over a sparse file" "over the memory budget|more than the read budget" "$bin" export-leaves --model sparse.ply --res 0.1 --max-memory-mb 8000 --out s.csv
+[ $((($(date +%s%N) - t0) / 1000000)) -lt 2000 ] && ok || bad "the sparse file was read"
+rm -f sparse.ply grow.obj fan.ply
 
 # 10. Scene files: duplicate keys and physically meaningless values are refused by name.
 printf '{"spp": 4, "spp": 8}' >dup.json

@@ -6,10 +6,17 @@
 
 #include <zlib.h>
 
+#include <unistd.h>
+
 #include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "app/cli.h"
 #include "app/render_job.h"
 #include "base/check.h"
 #include "mesh/mesh.h"
@@ -78,6 +85,69 @@ inline int run_scene(const uint8_t* data, size_t size) {
     oc::validate_job(job);
   } catch (const oc::Error&) {
   }
+  return 0;
+}
+
+// `merge` over fuzzed parts. The input: one flag byte (bit 0: --partial), then up to three parts,
+// each two chunks of [4-byte little-endian length][bytes]: the part's description (IMAGE.json)
+// and its image (a PFM). They are written into a folder of this process's own and merged with a
+// 64 MiB budget: every corrupt, lying or inconsistent part must be refused with oc::Error.
+inline int run_part(const uint8_t* data, size_t size) {
+  struct Folder {  // removed when the process ends
+    std::string path;
+    ~Folder() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Folder folder{[] {
+    const char* t = std::getenv("TMPDIR");
+    std::filesystem::path d = std::filesystem::path(t && *t ? t : "/tmp") /
+                              ("oc-fuzz-part-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d.string();
+  }()};
+  const std::string& dir = folder.path;
+  if (size == 0) return 0;
+  const bool partial = data[0] & 1;
+  size_t at = 1;
+  auto chunk = [&](std::string& out) {
+    if (size - at < 4) return false;
+    uint32_t n = uint32_t(data[at]) | uint32_t(data[at + 1]) << 8 | uint32_t(data[at + 2]) << 16 |
+                 uint32_t(data[at + 3]) << 24;
+    at += 4;
+    n = uint32_t(std::min<size_t>(n, size - at));
+    out.assign(reinterpret_cast<const char*>(data + at), n);
+    at += n;
+    return true;
+  };
+  oc::MergeFlags f;
+  f.out = dir + "/merged.pfm";
+  f.partial = partial;
+  f.max_memory_mb = 64;
+  for (int k = 0; k < 3; ++k) {
+    std::string info, image;
+    if (!chunk(info) || !chunk(image)) break;
+    const std::string path = dir + "/part" + std::to_string(k) + ".pfm";
+    for (const auto& [name, bytes] : {std::pair{path + ".json", &info}, std::pair{path, &image}}) {
+      FILE* out = std::fopen(name.c_str(), "wb");
+      if (!out) std::abort();
+      if (!bytes->empty() && std::fwrite(bytes->data(), 1, bytes->size(), out) != bytes->size())
+        std::abort();
+      std::fclose(out);
+    }
+    f.parts.push_back(path);
+  }
+  // merge's own lines (and the merged path) are not the fuzzer's business.
+  std::ostringstream sink;
+  std::streambuf* const old_out = std::cout.rdbuf(sink.rdbuf());
+  std::streambuf* const old_err = std::cerr.rdbuf(sink.rdbuf());
+  try {
+    oc::run_merge(f);
+  } catch (const oc::Error&) {
+  }
+  std::cout.rdbuf(old_out);
+  std::cerr.rdbuf(old_err);
   return 0;
 }
 

@@ -45,5 +45,8 @@ TEST(FuzzRegressions, PlyGz) {
 TEST(FuzzRegressions, Scene) {
   EXPECT_GT(replay("scene", oc::fuzz::run_scene), 0u);
 }
+TEST(FuzzRegressions, Part) {
+  EXPECT_GT(replay("part", oc::fuzz::run_part), 0u);
+}
 
 }  // namespace
