@@ -451,7 +451,12 @@ void check_counts(Input& in, const Header& h) {
       in.fail(s.str());
     }
     if (need <= max_body + 1) continue;  // +1: the last ascii value needs no separator
-    if (in.compressed()) {
+    const bool budget_bound = in.max_body() >= in.limits().max_bytes;  // not the file's size
+    if (budget_bound) {
+      s << "header declares " << e.count << " '" << excerpt(e.name, 60) << "' elements, at least "
+        << need << " bytes, more than the read budget of "
+        << mib_text(double(in.limits().max_bytes)) << " (--max-memory-mb)";
+    } else if (in.compressed()) {
       s << "header declares " << e.count << " '" << excerpt(e.name, 60)
         << "' elements, more than the compressed file can hold (at most " << kMaxGzipRatio
         << ":1 inflation is accepted, " << max_body << " bytes; at least " << need << " needed)";
