@@ -3,6 +3,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
+#include <imgui_internal.h>  // ClosePopupToLevel, ClearActiveID (Debian's libimgui-dev)
 
 #include <cmath>
 
@@ -69,6 +70,21 @@ void ImGuiLayer::end_frame() {
 
 void ImGuiLayer::draw() {
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+bool ImGuiLayer::escape_closes_something() {
+  ImGuiContext* g = ImGui::GetCurrentContext();
+  if (!g) return false;
+  bool closed = false;
+  if (g->OpenPopupStack.Size > 0) {
+    ImGui::ClosePopupToLevel(0, true);
+    closed = true;
+  }
+  if (g->ActiveId != 0) {  // a text field (or a drag) in progress: cancel it
+    ImGui::ClearActiveID();
+    closed = true;
+  }
+  return closed;
 }
 
 }  // namespace oc

@@ -20,6 +20,9 @@ class ImGuiLayer {
   void begin_frame();
   void end_frame();  // ImGui::Render(); draw with draw()
   void draw();       // the draw data of the last end_frame() into the bound framebuffer
+  // Esc's first meaning: close an open popup (a colour picker, a combo box) or leave the text
+  // field being edited. Returns whether there was one, so that Esc then does not quit.
+  bool escape_closes_something();
 
  private:
   void apply_scale(float scale);

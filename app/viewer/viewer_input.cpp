@@ -38,7 +38,9 @@ void ViewerApp::handle_input(const ViewportInput& in, bool& continuous) {
 void ViewerApp::handle_key(const KeyEvent& k) {
   switch (k.key) {
     case GLFW_KEY_ESCAPE:
-      window_.request_close();
+      // An open popup or a field being edited takes Esc first (the habit from ImGui and Blender);
+      // only then does Esc quit.
+      if (!imgui_.escape_closes_something()) window_.request_close();
       break;
     case GLFW_KEY_P:
     case GLFW_KEY_F12: {

@@ -83,6 +83,9 @@ bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interactin
     if (!settle && pass_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
       return false;  // keep showing the last image
     finish_pass();
+    // Shown before the inputs move on: when they change every frame (the turntable, a long
+    // drag), each finished pass is still seen, instead of being reset unseen by the next change.
+    refresh_image(s.exposure);
   }
   // From here on no pass is in flight: the renderer is ours.
   if (pending_tree_) {

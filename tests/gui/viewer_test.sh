@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # GUI test of `octocloud view` under Xvfb (Mesa llvmpipe), CPU backend, bundled bunny, 480x360.
-#   viewer_test.sh frames|interactive|layout|taps|wait|errors OCTOCLOUD [PYTHON]
+#   viewer_test.sh frames|interactive|layout|taps|wait|turntable|errors OCTOCLOUD [PYTHON]
 # frames:      --frames N --screenshot: right size, shows the cloud (varied, unlike a view with the
 #              model out of sight), equal to `octocloud render` at the same settings; with the panel
 #              the window is the image plus the docked panel and status line, the image uncovered;
@@ -20,6 +20,8 @@
 #              2 cores), the image shows at once (lit by shadow rays, then by the cache's coarser
 #              levels, marked in the screenshot names), an orbit changes it within a second (at the
 #              same cache level), and Esc quits at once (the build cancelled).
+# turntable:   T spins the view on the CPU backend: within half a second the image differs from
+#              the still one, and half a second later again (each finished pass is shown).
 # errors:      no DISPLAY, unwritable screenshot, missing model, over-budget resolution: one clear
 #              message and exit status 1, never a crash.
 set -u
@@ -453,6 +455,49 @@ errors_part() {
   grep -q "budget" err.txt || fail "over budget: no message about the budget"
 }
 
+# ---- turntable: T spins the view, and the image follows on the CPU backend -------------------
+turntable_inner() {
+  local shots="$work/shots"
+  mkdir -p "$shots"
+  "$bin" view "${common[@]}" --screenshot-dir "$shots" > out.txt 2> err.txt &
+  local pid=$!
+  local wid
+  wid=$(timeout 30 xdotool search --sync --onlyvisible --name '^octocloud' | head -1)
+  if [ -z "$wid" ]; then
+    fail "no viewer window"
+    kill "$pid"
+    return
+  fi
+  xdotool windowfocus --sync "$wid"
+  xdotool mousemove --window "$wid" 420 200
+  local n=0
+  # P, then the new screenshot (whatever its spp) as $work/$1.png.
+  grab() {
+    local f
+    n=$((n + 1))
+    xdotool key p
+    for _ in $(seq 1 100); do
+      [ "$(ls "$shots"/octocloud-*.png 2>/dev/null | wc -l)" -ge "$n" ] && break
+      sleep 0.05
+    done
+    f=$(ls -t "$shots"/octocloud-*.png 2>/dev/null | head -1)
+    [ -n "$f" ] && cp "$f" "$work/$1.png"
+  }
+  sleep 3  # the start image, finished
+  grab still
+  xdotool key t
+  sleep 0.5
+  grab spin1
+  sleep 0.5
+  grab spin2
+  # Half a second of the turntable has changed the picture, and it keeps changing.
+  check $png differ still.png spin1.png 0.01
+  check $png differ spin1.png spin2.png 0.01
+  xdotool key t
+  xdotool key Escape
+  wait "$pid" || fail "the viewer exited with $?"
+}
+
 case $part in
   frames) frames_part ;;
   interactive)
@@ -460,14 +505,15 @@ case $part in
     xvfb bash "$here/$(basename "$0")" interactive-inner "$bin" "$py"
     exit $? ;;
   interactive-inner) interactive_inner ;;
-  layout | taps | wait)
+  layout | taps | wait | turntable)
     xvfb bash "$here/$(basename "$0")" "$part-inner" "$bin" "$py"
     exit $? ;;
   layout-inner) layout_inner ;;
   taps-inner) taps_inner ;;
   wait-inner) wait_inner ;;
+  turntable-inner) turntable_inner ;;
   errors) errors_part ;;
-  *) echo "usage: $0 frames|interactive|layout|taps|wait|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
+  *) echo "usage: $0 frames|interactive|layout|taps|wait|turntable|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
 esac
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"
