@@ -101,24 +101,29 @@ void cloud_section(ViewSettings& s) {
     ImGui::SliderFloat("threshold", &s.scene.threshold, 0.0f, 0.99f, "%.3f",
                        ImGuiSliderFlags_AlwaysClamp);
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("transmittance threshold of shadow rays (0 = off)");
+      ImGui::SetTooltip(
+          "a shadow ray stops once the light left falls under this: faster, slightly darker "
+          "(0 = off)");
     return;
   }
   ImGui::SliderFloat("alpha", &s.scene.alpha, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "opacity of one leaf: the share of light it stops (0 clear, 1 solid); higher gives a "
+        "denser cloud, darker inside");
   ImGui::SliderFloat("threshold", &s.scene.threshold, 0.0f, 0.99f, "%.3f",
                      ImGuiSliderFlags_AlwaysClamp);
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("transmittance threshold (0 = off)");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "a ray stops once the light left through the cloud falls under this: faster, but what "
+        "lies behind is dropped, so the cloud darkens (0 = off)");
   int est = s.scene.estimator == LightEstimator::LightCache ? 1 : 0;
   if (ImGui::Combo("lighting (L)", &est, "shadow rays\0light cache\0"))
     s.scene.estimator = est == 1 ? LightEstimator::LightCache : LightEstimator::ShadowRays;
-  if (cache_looks_blotchy(s.scene)) {
-    // The cache stores one estimate per leaf: at high alpha neighbouring leaves differ sharply
-    // (black and white blotches); shadow rays integrate per sample and stay smooth.
-    wrapped_colored(kYellow,
-                    "At this alpha the light cache looks blotchy (one estimate per leaf); the "
-                    "shadow-ray estimator is the smooth one.");
-    if (ImGui::Button("Use shadow rays (L)")) s.scene.estimator = LightEstimator::ShadowRays;
-  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "how leaves are lit: shadow rays trace the light from every hit; the light cache stores "
+        "one lighting value a leaf, made once; the same picture in expectation, the cache faster");
 }
 
 void light_section(ViewSettings& s) {
@@ -380,7 +385,8 @@ void draw_help_overlay(bool& open) {
         {"T", "turntable (auto-orbit) on / off"},
         {"F5", "reload the model"},
         {"H", "this help"},
-        {"Esc", "quit"},
+        {"Esc", "close a popup or leave a field; else quit"},
+        {"Ctrl+Q", "quit"},
         {"drop a file", "load an OBJ or PLY model"},
     };
     if (ImGui::BeginTable("keys", 2)) {

@@ -42,6 +42,9 @@ void ViewerApp::handle_key(const KeyEvent& k) {
       // only then does Esc quit.
       if (!imgui_.escape_closes_something()) window_.request_close();
       break;
+    case GLFW_KEY_Q:
+      if (k.mods & GLFW_MOD_CONTROL) window_.request_close();  // Ctrl+Q quits, whatever is open
+      break;
     case GLFW_KEY_P:
     case GLFW_KEY_F12: {
       // Shift: the other kind (the whole window instead of the image, or the other way).

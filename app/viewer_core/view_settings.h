@@ -101,12 +101,4 @@ inline Aov next_aov(const Scene& scene, Aov current) {
   return Aov::Beauty;
 }
 
-// Alpha from which the light cache's one estimate per leaf shows as black and white blotches on
-// the report's model (issue 11, item 7), where the panel points to the shadow-ray estimator.
-constexpr float kBlotchyCacheAlpha = 0.5f;
-inline bool cache_looks_blotchy(const Scene& scene) {
-  return scene.model == CloudModel::Report && scene.estimator == LightEstimator::LightCache &&
-         scene.alpha >= kBlotchyCacheAlpha;
-}
-
 }  // namespace oc

@@ -239,14 +239,6 @@ TEST(ViewChoices, AovCycleAndTheBlotchyHint) {
   phys.model = CloudModel::Physical;
   EXPECT_EQ(next_aov(phys, Aov::Transmittance), Aov::OpticalDepth);
   EXPECT_EQ(next_aov(phys, Aov::OpticalDepth), Aov::Beauty);
-  Scene s;
-  s.estimator = LightEstimator::LightCache;
-  s.alpha = 0.35f;
-  EXPECT_FALSE(cache_looks_blotchy(s));
-  s.alpha = 0.8f;
-  EXPECT_TRUE(cache_looks_blotchy(s));
-  s.estimator = LightEstimator::ShadowRays;
-  EXPECT_FALSE(cache_looks_blotchy(s));
 }
 
 // ---- key queue ---------------------------------------------------------------------------
