@@ -23,12 +23,18 @@ void BackendOctree::install(Renderer& renderer) const {
 
 namespace {
 
-// The GPU build is the default wherever the renderer is the CUDA backend (it passed its GPU tests,
-// byte for byte against the CPU builder, and compute-sanitizer); OC_OCTREE_BUILD=cpu asks for the
-// CPU builder, the reference, which is also the fallback when the GPU build fails.
+// Where the octree is built with the CUDA renderer. The GPU build has not yet run on a GPU (no
+// device machine could be had in the sessions since it was written): until its GPU tests pass
+// there, the CPU builder (the reference) stays the default and OC_OCTREE_BUILD=gpu asks for the
+// GPU build; OC_OCTREE_BUILD=cpu is the CPU builder explicitly. Once proven, the default flips
+// here (kGpuBuildByDefault) and nowhere else.
+constexpr bool kGpuBuildByDefault = false;
+
 bool cpu_build_asked() {
   const char* v = std::getenv("OC_OCTREE_BUILD");
-  return v && std::string(v) == "cpu";
+  if (v && std::string(v) == "gpu") return false;
+  if (v && std::string(v) == "cpu") return true;
+  return !kGpuBuildByDefault;
 }
 
 }  // namespace

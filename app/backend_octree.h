@@ -1,7 +1,9 @@
 // The octree a renderer draws, built where the renderer is: on the GPU (the pipeline of
 // octree/build_pipeline.h, render/cuda/octree_build_cuda.h) and left in device memory when the
-// renderer is the CUDA backend (unless OC_OCTREE_BUILD=cpu), on the CPU (octree/build.cpp, the
-// reference) otherwise or when the GPU build fails (the note says why). Host only.
+// renderer is the CUDA backend and OC_OCTREE_BUILD=gpu asks for it (opt-in until the GPU build
+// has passed its GPU tests on a GPU: backend_octree.cpp, kGpuBuildByDefault), on the CPU
+// (octree/build.cpp, the reference) otherwise or when the GPU build fails (the note says why).
+// Host only.
 #pragma once
 
 #include <cstddef>
@@ -40,10 +42,10 @@ BackendOctree build_octree_for(const Renderer& renderer, const Mesh& mesh, const
                                bool host_arrays = false);
 
 // Octrees for the viewer's builder thread (one thread uses a session): on the GPU when the
-// renderer is the CUDA backend and it is possible, the mesh uploaded once per mesh; each result
-// also in host memory for the wireframe, the stats and the exports, its device arrays attached
-// (Octree::device) for the CUDA renderer. The CPU builder otherwise, or when the GPU build fails
-// (the note says why).
+// renderer is the CUDA backend, the GPU build is asked for (as above) and it is possible, the mesh
+// uploaded once per mesh; each result also in host memory for the wireframe, the stats and the
+// exports, its device arrays attached (Octree::device) for the CUDA renderer. The CPU builder
+// otherwise, or when the GPU build fails (the note says why).
 class OctreeBuildSession {
  public:
   OctreeBuildSession();

@@ -17,7 +17,7 @@ struct ReadLimits {
   // What a vertex costs the budget: its float position (12 bytes), plus the double copy the
   // octree build makes of it (normalize_mesh, 24 bytes) where the mesh is built into an octree.
   uint64_t bytes_per_vertex = 12;
-  double budget_mb = 0;                  // the --max-memory-mb these came from (messages), 0: none
+  double budget_mb = 0;  // the --max-memory-mb these came from (messages), 0: none
 };
 
 // The default --max-memory-mb: half of the machine's memory (physical memory, or the cgroup's

@@ -10,6 +10,8 @@
 //                       [--repeats 3] [--cpu-build]
 // Each change goes from the previous resolution of the list to the next (the first one is built
 // once before the timing starts), cycling through the list --repeats times.
+#include <stdlib.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -91,6 +93,8 @@ int run(int argc, char** argv) {
   std::unique_ptr<oc::Renderer> renderer = oc::make_renderer(oc::parse_backend(backend), &note);
   renderer->set_light_cache_deferred(true);  // as the viewer: shadow rays until the cache lands
   const bool gpu = renderer->backend() == oc::Backend::Cuda && !cpu_build;
+  // The build this bench compares, whatever the product's default (app/backend_octree.cpp).
+  ::setenv("OC_OCTREE_BUILD", gpu ? "gpu" : "cpu", 1);
   const auto t_load = Clock::now();
   auto mesh = std::make_shared<const oc::Mesh>(oc::load_mesh(model));
   std::printf(

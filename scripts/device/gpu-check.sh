@@ -36,8 +36,9 @@ if [ -x "$bin/oc_gpu_build_bench" ] && [ -f assets/dragon_vrip.ply.gz ]; then
 fi
 san=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null || true)
 if [ -n "$san" ]; then
-  # The renderer with the GPU octree build (the default with --backend cuda: app/backend_octree.h),
-  # and with the CPU builder on request.
+  # The renderer with the GPU octree build (OC_OCTREE_BUILD=gpu: app/backend_octree.h) and with
+  # the CPU builder.
+  step memcheck-gpu-build env OC_OCTREE_BUILD=gpu "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 64x48 --spp 4 --out "$out/sanitizer-gpu-build.png"
   step memcheck-cpu-build env OC_OCTREE_BUILD=cpu "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 64x48 --spp 4 --out "$out/sanitizer-cpu-build.png"
   step memcheck "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --size 64x48 --spp 4 --out "$out/sanitizer.png"
   step memcheck-cache "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda --light-cache on --size 64x48 --spp 4 --out "$out/sanitizer-cache.png"

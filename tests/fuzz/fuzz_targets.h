@@ -4,9 +4,8 @@
 // crash, a sanitizer report, another exception) is a finding.
 #pragma once
 
-#include <zlib.h>
-
 #include <unistd.h>
+#include <zlib.h>
 
 #include <cstdint>
 #include <cstdio>
