@@ -17,18 +17,18 @@ std::string one_line(std::string s) {
 
 int run_cli(int argc, char** argv, ViewerMain viewer) {
   CLI::App app{"octocloud: triangle meshes rendered as clouds through a sparse octree"};
+  // clang-format off
   app.footer(
       "Environment (experiments and tests; the defaults are the measured best):\n"
-      "  OC_OCTREE_BUILD=cpu       with --backend cuda, build the octree with the CPU builder "
-      "(the\n"
-      "                            reference) instead of on the GPU\n"
-      "  OC_CUDA_BLOCK=N           CUDA threads per block (a multiple of 32, 32..1024; default "
-      "64)\n"
-      "  OC_CUDA_DESIGN=wavefront  the report's wavefront design with stream compaction instead "
-      "of\n"
+      "  OC_OCTREE_BUILD=gpu|cpu   with --backend cuda, build the octree on the GPU (opt-in until\n"
+      "                            the GPU build has run its tests on a GPU) or with the CPU\n"
+      "                            builder (the reference, the default)\n"
+      "  OC_CUDA_BLOCK=N           CUDA threads per block (a multiple of 32, 32..1024; default 64)\n"
+      "  OC_CUDA_DESIGN=wavefront  the report's wavefront design with stream compaction instead of\n"
       "                            the megakernel\n"
       "  OCTOCLOUD_ASSETS=DIR      where the bundled models and scenes are\n"
       "  XDG_STATE_HOME=DIR        where the viewer keeps its recent models");
+  // clang-format on
   app.require_subcommand(0, 1);
   bool version = false;
   app.add_flag("--version", version, "print the version and what this build has (CUDA, viewer)");
