@@ -146,11 +146,15 @@ int run_render(const RenderFlags& f) {
         std::filesystem::path up = dir;
         while (!up.empty() && !std::filesystem::exists(up, ec)) up = up.parent_path();
         const std::string have = up.empty() ? "." : up.string();
-        if (!std::filesystem::is_directory(have, ec) || ::access(have.c_str(), W_OK | X_OK) != 0)
+        // A probe folder made and removed at once: whether a folder can be made there (root's
+        // access() would say yes to /proc).
+        std::string probe = (std::filesystem::path(have) / ".oc-probe-XXXXXX").string();
+        if (!std::filesystem::is_directory(have, ec) || ::mkdtemp(probe.data()) == nullptr)
           throw Error(
               printable_path(dir.string()) + ": cannot create the frames' folder in " +
               printable_path(have) + ": " +
               (std::filesystem::is_directory(have, ec) ? std::strerror(errno) : "not a folder"));
+        ::rmdir(probe.c_str());
         frames_dir = dir.string();
       }
     }
