@@ -162,12 +162,7 @@ AtomicFile::AtomicFile(const std::string& path) : path_(path) {
     if (fd < 0) fail("cannot open for writing", errno);
     const int flags = ::fcntl(fd, F_GETFL);
     if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);  // a reader is there: block as usual
-    file_ = ::fdopen(fd, "wb");
-    if (!file_) {
-      const int e = errno;
-      ::close(fd);
-      fail("cannot open for writing", e);
-    }
+    open_stream(fd);
     return;
   }
   check_name_length(name, target_);
@@ -195,7 +190,40 @@ AtomicFile::AtomicFile(const std::string& path) : path_(path) {
     ::umask(mask);
     ::fchmod(fd, 0666 & ~mask);  // as a plain open would create it (mkstemp uses 0600)
   }
-  file_ = ::fdopen(fd, "wb");
+  open_stream(fd);
+}
+
+namespace {
+
+ssize_t sink_write(void* cookie, const char* data, size_t size) {
+  auto* sink = static_cast<int*>(cookie);  // {fd, first_errno}
+  size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::write(sink[0], data + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (sink[1] == 0) sink[1] = n < 0 ? errno : ENOSPC;
+      return done > 0 ? ssize_t(done) : -1;
+    }
+    done += size_t(n);
+  }
+  return ssize_t(done);
+}
+
+int sink_close(void* cookie) {
+  return ::close(static_cast<int*>(cookie)[0]);
+}
+
+}  // namespace
+
+void AtomicFile::open_stream(int fd) {
+  static_assert(sizeof(Sink) == 2 * sizeof(int), "the cookie is read as {fd, first_errno}");
+  sink_.fd = fd;
+  sink_.first_errno = 0;
+  cookie_io_functions_t io{};
+  io.write = sink_write;
+  io.close = sink_close;
+  file_ = ::fopencookie(&sink_, "wb", io);
   if (!file_) {
     const int e = errno;
     ::close(fd);
@@ -220,6 +248,7 @@ void AtomicFile::fail(const std::string& what, int err) {
   }
   unregister_temporary(slot_);
   slot_ = -1;
+  if (err == 0) err = sink_.first_errno;  // the reason stdio no longer has
   throw Error(printable_path(path_) + ": " + what +
               (err ? std::string(": ") + std::strerror(err) : std::string()));
 }
@@ -233,9 +262,9 @@ void AtomicFile::write(const void* data, size_t size) {
 void AtomicFile::commit() {
   errno = 0;
   if (std::fflush(file_) != 0 || std::ferror(file_)) fail("write failed", errno);
-  if (!temp_.empty() && ::fsync(::fileno(file_)) != 0) fail("write failed (sync)", errno);
+  if (!temp_.empty() && ::fsync(sink_.fd) != 0) fail("write failed (sync)", errno);
   // The lock outlives the FILE until the rename (a dup shares it).
-  const int lock_fd = temp_.empty() ? -1 : ::dup(::fileno(file_));
+  const int lock_fd = temp_.empty() ? -1 : ::dup(sink_.fd);
   FILE* f = file_;
   file_ = nullptr;
   if (std::fclose(f) != 0) {

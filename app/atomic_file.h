@@ -44,7 +44,14 @@ class AtomicFile {
   std::string target_;  // where the data goes: path_, or the target of the link path_ names
   std::string temp_;    // empty: writing in place (not a regular file)
   FILE* file_ = nullptr;
-  int slot_ = -1;  // in the registry of live temporaries
+  // The stream writes through this (fopencookie), so the reason of the first failed write is
+  // kept: callers write with fprintf, and stdio's later flush no longer knows it.
+  struct Sink {
+    int fd = -1;
+    int first_errno = 0;
+  } sink_;
+  void open_stream(int fd);  // file_ over fd through sink_; throws
+  int slot_ = -1;            // in the registry of live temporaries
 };
 
 void write_file_atomic(const std::string& path, const void* data, size_t size);

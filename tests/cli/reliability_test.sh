@@ -119,6 +119,14 @@ chmod 640 m640.pfm
 "$bin" render "${small[@]}" --out m640.pfm >/dev/null 2>&1
 [ "$(stat -c %a m640.pfm)" = 640 ] && [ "$(head -c 2 m640.pfm)" = PF ] && ok || bad "the mode was not kept: $(stat -c %a m640.pfm)"
 
+# The owner stays where the process may keep it (root: a file of another user stays theirs).
+if [ "$(id -u)" -eq 0 ] && id nobody >/dev/null 2>&1; then
+  echo x >theirs.pfm
+  chown nobody theirs.pfm
+  "$bin" render "${small[@]}" --out theirs.pfm >/dev/null 2>&1
+  [ "$(stat -c %U theirs.pfm)" = nobody ] && [ "$(head -c 2 theirs.pfm)" = PF ] && ok || bad "the owner was not kept: $(stat -c %U theirs.pfm)"
+fi
+
 # 9. All outputs or none: a stats write that fails leaves no new image.
 if [ -w /dev/full ]; then
   "$bin" render "${small[@]}" --out new.pfm --stats /dev/full >out.txt 2>err.txt
@@ -207,6 +215,14 @@ expect_error "a .ply whose size reads as 0" "more data than its size of 0 bytes"
 mkdir -p frames-parent
 expect_error "a turntable of a missing model" "no such file" "$bin" render --model nope.obj --turntable 3 --out frames-parent/new/%03d.png
 [ ! -e frames-parent/new ] && ok || bad "a failed turntable left its frames' folder"
+
+# A write that fails through a link to /dev/full says why (the stream keeps the first write's
+# reason; fprintf's callers could not).
+if [ -w /dev/full ]; then
+  ln -s /dev/full full.obj
+  expect_error "--boundary to a full device" "full.obj: write failed: No space left on device" \
+    "$bin" export-leaves --model "$assets/bunny.obj" --res 0.05 --boundary --out full.obj
+fi
 
 # 8. SIGINT during a long light-cache build stops it at once (nothing rendered, nothing written).
 "$bin" render --model "$assets/bunny.obj" --res 0.002 --light-cache on --spp 1 --size 16x16 --backend cpu \
