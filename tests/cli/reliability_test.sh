@@ -34,6 +34,11 @@ with open("out.txt", "w") as o, open("err.txt", "w") as e:
     subprocess.run(sys.argv[1:], stdout=o, stderr=e)
 print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)' "$@"
 }
+# Under AddressSanitizer (scripts/sanitize.sh) the shadow memory and the quarantine of freed
+# blocks add tens of MiB that are not the program's: there only the refusals are checked.
+sanitized=0
+grep -aq __asan_init "$bin" && sanitized=1
+[ $sanitized -eq 1 ] && echo "AddressSanitizer build: the peaks are printed, not bounded"
 set_json() {  # set_json FILE KEY VALUE...: rewrites keys of a JSON object (values as JSON)
   python3 - "$@" <<'EOF'
 import json, sys
@@ -81,7 +86,7 @@ peak=$(peak_kb "$bin" merge --partial --out m.pfm big.pfm)
 ms=$((($(date +%s%N) - t0) / 1000000))
 grep -q "is 64x12, its description says 16384x16384" err.txt && ok || bad "lying description: $(cat err.txt)"
 echo "a 64x12 part claiming 16384x16384: refused in $ms ms, peak $peak KiB"
-[ "$peak" -lt 65536 ] && [ "$ms" -lt 5000 ] && ok || bad "lying description took $ms ms and $peak KiB"
+{ [ "$peak" -lt 65536 ] || [ $sanitized -eq 1 ]; } && [ "$ms" -lt 5000 ] && ok || bad "lying description took $ms ms and $peak KiB"
 
 # merge's memory budget names what would fit.
 expect_error "merge over its budget" "over the memory budget of .*--max-memory-mb 1 would fit" \
@@ -159,7 +164,7 @@ grep -q "removed .*\.oc-.*\.tmp .*a temporary file an earlier run that was stopp
 # peak stays within 10% of the budget plus 48 MiB (the binary, its libraries and the readers'
 # buffers; a refusal at once peaks at about 9 MiB).
 within() {  # within PEAK_KB BUDGET_MB
-  [ "$1" -le $(($2 * 1024 * 11 / 10 + 48 * 1024)) ]
+  [ $sanitized -eq 1 ] || [ "$1" -le $(($2 * 1024 * 11 / 10 + 48 * 1024)) ]
 }
 # An OBJ of 2.5 M vertices (no counts to check first: it grows as read) at a budget of 64 MiB.
 awk 'BEGIN { for (i = 0; i < 2500000; ++i) printf "v %d %d %d\n", i % 1000, int(i / 1000) % 1000, int(i / 1000000); print "f 1 2 3" }' >grow.obj
