@@ -86,6 +86,7 @@ void check_mesh_budget(const std::string& path, uint64_t vertices, uint64_t tria
       << " triangles so far) does not fit the memory budget of "
       << mib_text(double(limits.max_mesh_bytes)) << " with room to grow";
     if (limits.budget_mb > 0) s << " (--max-memory-mb " << limits.budget_mb << ")";
+    s << ": what was read takes " << mib_text(bytes) << " and more follows";
     throw Error(s.str());
   }
   if (bytes <= double(limits.max_mesh_bytes)) return;
@@ -94,7 +95,9 @@ void check_mesh_budget(const std::string& path, uint64_t vertices, uint64_t tria
     << (bytes >= double(limits.max_mesh_bytes) * 1.5 ? "" : "more than ") << mib_text(bytes) << " ("
     << vertices << " vertices, " << triangles << " triangles), over the memory budget of "
     << mib_text(double(limits.max_mesh_bytes));
-  if (limits.budget_mb > 0) s << " (--max-memory-mb " << limits.budget_mb << ")";
+  if (limits.budget_mb > 0)
+    s << " (--max-memory-mb " << limits.budget_mb << "; the mesh alone needs --max-memory-mb "
+      << uint64_t(std::ceil(bytes / 1048576.0)) << ", the octree more)";
   throw Error(s.str());
 }
 
