@@ -187,6 +187,30 @@ EOF
 peak=$(peak_kb "$bin" export-leaves --model fan.ply --res 0.1 --max-memory-mb 32 --out f.csv)
 echo "a face of 3 M indices at --max-memory-mb 32: peak $((peak / 1024)) MiB, $(tail -n 1 err.txt)"
 grep -q "memory budget" err.txt && within "$peak" 32 && ok || bad "fan face: peak $peak KiB, $(tail -n 1 err.txt)"
+# A compressed PLY of 2 M vertices (the issue's case in small: its counts are only known good
+# once read): accepted within its budget, refused by the header check under it.
+python3 - <<'EOF'
+import array, gzip
+n = 2_000_000
+head = ("ply\nformat binary_little_endian 1.0\nelement vertex %d\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n" % n).encode()
+a = array.array("f", [0.0]) * (3 * n)
+for i in range(0, n, 1):
+    a[3 * i] = (i % 1000) * 0.001
+    a[3 * i + 1] = ((i // 1000) % 1000) * 0.001
+a[3 * n - 1] = 1.0
+face = bytes([3]) + array.array("i", [0, 1, 1000]).tobytes()
+with gzip.open("many.ply.gz", "wb", compresslevel=6) as o:
+    o.write(head + a.tobytes() + face)
+EOF
+peak=$(peak_kb "$bin" export-leaves --model many.ply.gz --res 0.5 --max-memory-mb 120 --out gz.csv)
+echo "a 2 M-vertex .ply.gz at --max-memory-mb 120: peak $((peak / 1024)) MiB, $(tail -n 1 err.txt)"
+[ -s gz.csv ] && within "$peak" 120 && ok || bad "the .ply.gz at 120: peak $peak KiB, $(tail -n 1 err.txt)"
+peak=$(peak_kb "$bin" export-leaves --model many.ply.gz --res 0.5 --max-memory-mb 48 --out gz2.csv)
+echo "the same at --max-memory-mb 48: peak $((peak / 1024)) MiB, $(tail -n 1 err.txt)"
+grep -q "the mesh alone needs --max-memory-mb 69" err.txt && within "$peak" 48 && ok || bad "the .ply.gz at 48: peak $peak KiB, $(tail -n 1 err.txt)"
+rm -f many.ply.gz
+
 # A 191-byte header declaring 10^9 vertices over a sparse 12 GiB file: refused at once.
 printf 'ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n' >sparse.ply
 truncate -s 12G sparse.ply
