@@ -75,7 +75,9 @@ BackendOctree build_octree_for(const Renderer& renderer, const Mesh& mesh, const
     out.note =
         renderer.backend() == Backend::Cuda && cpu_forced
             ? (host_arrays ? "octree built on the CPU (a split render hashes it in host memory)"
-                           : "octree built on the CPU (OC_OCTREE_BUILD=cpu)")
+               : kGpuBuildByDefault
+                   ? "octree built on the CPU (OC_OCTREE_BUILD=cpu)"
+                   : "octree built on the CPU (OC_OCTREE_BUILD=gpu builds it on the GPU)")
             : "octree built on the CPU";
   out.tree = build_octree(mesh, opt);
   return out;

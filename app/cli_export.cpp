@@ -45,8 +45,7 @@ int run_export(const ExportFlags& f) {
   RemoveTemporariesOnSignal signals;  // an interrupted export leaves no temporary behind
   const double max_memory_mb = memory_budget_flag(f.max_memory_mb, f.o_mm);
   const Mesh mesh = load_mesh(f.model, read_limits_for_budget(max_memory_mb));
-  fit_octree_budget(opt, max_memory_mb, mesh_bytes(mesh) + mesh.positions.size() * 24u,
-                    0);  // + the build's normalised copy
+  fit_octree_budget(opt, max_memory_mb, mesh_budget_bytes(mesh), 0);
   const Octree tree = build_octree(mesh, opt);
   if (f.boundary) {
     // What --max-memory-mb leaves after the mesh and the octree (nodes, codes, bricks).

@@ -107,7 +107,7 @@ void check_coverage(const std::vector<Part>& parts, int row_begin, int row_end, 
 int run_merge(const MergeFlags& f) {
   RemoveTemporariesOnSignal signals;  // an interrupted merge leaves no temporary behind
   if (f.parts.empty()) throw Error("merge needs part images");
-  memory_budget_flag(f.max_memory_mb, f.o_mm);  // a bad value is refused before any reading
+  const double budget = memory_budget_flag(f.max_memory_mb, f.o_mm);  // refused before any reading
   const ImageFormat out_format = image_format_of(f.out);
   if (out_format == ImageFormat::Unknown)
     throw Error(printable_path(f.out) + ": unsupported image format (use .pfm or .png)");
@@ -146,15 +146,18 @@ int run_merge(const MergeFlags& f) {
   check_coverage(parts, row_begin, row_end, begin, end);
 
   // Every part's image against its description, from the headers alone, before anything is
-  // allocated for the pixels.
-  uint64_t largest_part = 0;
-  for (const Part& p : parts) {
-    int w = 0, h = 0;
-    read_image_size(p.path, w, h);
+  // allocated for the pixels (and again when read: the file may have changed since).
+  auto check_size = [](const Part& p, int w, int h) {
     if (w != p.info.width || h != p.info.rows)
       throw Error("cannot merge: " + printable_path(p.path) + " is " + std::to_string(w) + "x" +
                   std::to_string(h) + ", its description says " + std::to_string(p.info.width) +
                   "x" + std::to_string(p.info.rows));
+  };
+  uint64_t largest_part = 0;
+  for (const Part& p : parts) {
+    int w = 0, h = 0;
+    read_image_size(p.path, w, h);
+    check_size(p, w, h);
     largest_part = std::max(largest_part, uint64_t(w) * uint64_t(h));
   }
   const int width = parts.front().info.width, height = row_end - row_begin;  // of the band
@@ -163,7 +166,6 @@ int run_merge(const MergeFlags& f) {
   const uint64_t band = uint64_t(width) * uint64_t(height);
   const uint64_t need = band * 3 * (sizeof(float) + sizeof(double)) + band * 4 +
                         largest_part * 3 * sizeof(float) + uint64_t(height) * sizeof(int);
-  const double budget = memory_budget_flag(f.max_memory_mb, f.o_mm);
   if (double(need) > budget * 1048576.0)
     throw Error("cannot merge: the " + std::to_string(width) + "x" + std::to_string(height) +
                 " image needs " + mib_text(double(need)) + ", over the memory budget of " +
@@ -179,10 +181,7 @@ int run_merge(const MergeFlags& f) {
   for (const Part& p : parts) {
     int w = 0, h = 0;
     const std::vector<float> rgb = read_image(p.path, w, h);
-    if (w != p.info.width || h != p.info.rows)
-      throw Error("cannot merge: " + printable_path(p.path) + " is " + std::to_string(w) + "x" +
-                  std::to_string(h) + ", its description says " + std::to_string(p.info.width) +
-                  "x" + std::to_string(p.info.rows));
+    check_size(p, w, h);
     const double n = double(p.info.spp_end - p.info.spp_begin);
     for (int y = 0; y < h; ++y) {
       const size_t row = size_t(p.info.row_begin - row_begin + y);  // in the band

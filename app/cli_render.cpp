@@ -148,12 +148,11 @@ int run_render(const RenderFlags& f) {
         const std::string have = up.empty() ? "." : up.string();
         // A probe folder made and removed at once: whether a folder can be made there (root's
         // access() would say yes to /proc).
+        const std::string where = printable_path(dir.string()) +
+                                  ": cannot create the frames' folder in " + printable_path(have);
+        if (!std::filesystem::is_directory(have, ec)) throw Error(where + ": not a folder");
         std::string probe = (std::filesystem::path(have) / ".oc-probe-XXXXXX").string();
-        if (!std::filesystem::is_directory(have, ec) || ::mkdtemp(probe.data()) == nullptr)
-          throw Error(
-              printable_path(dir.string()) + ": cannot create the frames' folder in " +
-              printable_path(have) + ": " +
-              (std::filesystem::is_directory(have, ec) ? std::strerror(errno) : "not a folder"));
+        if (::mkdtemp(probe.data()) == nullptr) throw Error(where + ": " + std::strerror(errno));
         ::rmdir(probe.c_str());
         frames_dir = dir.string();
       }
@@ -190,8 +189,7 @@ int run_render(const RenderFlags& f) {
   }
 
   // The build holds the mesh and its normalised copy (double precision) while it runs.
-  fit_octree_budget(job.build, job.max_memory_mb, mesh_bytes(mesh) + mesh.positions.size() * 24u,
-                    frame_bytes(job));
+  fit_octree_budget(job.build, job.max_memory_mb, mesh_budget_bytes(mesh), frame_bytes(job));
   ProgressBar build_bar("octree");
   job.build.progress = [&](float x) { build_bar.update(x * 100.0, 100.0); };
   // Reported once the octree's estimate is known to fit (an error before stays one line), before

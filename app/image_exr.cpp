@@ -16,6 +16,7 @@
 
 #include <cstring>
 #include <exception>
+#include <memory>
 
 #include "app/atomic_file.h"
 #endif
@@ -73,32 +74,41 @@ void write_exr(const std::string& path, const std::vector<float>& rgb, int width
   write_file_atomic(path, out.data().data(), out.data().size());
 }
 
-void read_exr_size(const std::string& path, int& width, int& height) {
+namespace {
+
+// An EXR through the input layer (a regular file only), its data window's size checked before
+// anything is allocated; the caller reads on from `file`. Throws oc::Error.
+Imath::Box2i open_exr(const std::string& path, std::unique_ptr<Imf::InputFile>& file, int& width,
+                      int& height) {
   uint64_t size = 0;
-  ::close(open_regular_file(path, &size));  // the input layer: a regular file only
+  ::close(open_regular_file(path, &size));
   try {
-    Imf::InputFile file(path.c_str());
-    const Imath::Box2i dw = file.header().dataWindow();
-    const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
-    if (w < 1 || h < 1 || w > 65536 || h > 65536)
-      throw Error(printable_path(path) + ": OpenEXR data window of " + std::to_string(w) + "x" +
-                  std::to_string(h) + " pixels (at most 65536 a side)");
-    width = int(w);
-    height = int(h);
-  } catch (const Error&) {
-    throw;
+    file = std::make_unique<Imf::InputFile>(path.c_str());
   } catch (const std::exception& e) {
     throw Error(printable_path(path) + ": cannot read OpenEXR: " + e.what());
   }
+  const Imath::Box2i dw = file->header().dataWindow();
+  const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+  if (w < 1 || h < 1 || w > 65536 || h > 65536)
+    throw Error(printable_path(path) + ": OpenEXR data window of " + std::to_string(w) + "x" +
+                std::to_string(h) + " pixels (at most 65536 a side)");
+  width = int(w);
+  height = int(h);
+  return dw;
+}
+
+}  // namespace
+
+void read_exr_size(const std::string& path, int& width, int& height) {
+  std::unique_ptr<Imf::InputFile> file;
+  open_exr(path, file, width, height);
 }
 
 std::vector<float> read_exr(const std::string& path, int& width, int& height) {
-  read_exr_size(path, width, height);  // regular file, sane size, before any allocation
+  std::unique_ptr<Imf::InputFile> f;
+  const Imath::Box2i dw = open_exr(path, f, width, height);  // one header read
   try {
-    Imf::InputFile file(path.c_str());
-    const Imath::Box2i dw = file.header().dataWindow();
-    width = dw.max.x - dw.min.x + 1;
-    height = dw.max.y - dw.min.y + 1;
+    Imf::InputFile& file = *f;
     std::vector<float> rgb(size_t(width) * size_t(height) * 3);
     // The slices are addressed from the data window's origin.
     float* base = rgb.data() - 3 * (size_t(dw.min.x) + size_t(dw.min.y) * size_t(width));

@@ -35,7 +35,7 @@ ReadLimits read_limits_for_budget(double max_memory_mb) {
   const uint64_t b = bytes >= 1.8e19 ? UINT64_MAX : uint64_t(bytes);
   l.max_bytes = b;
   l.max_mesh_bytes = b;
-  l.bytes_per_vertex = 12 + 24;  // the position and normalize_mesh's double copy
+  l.bytes_per_vertex = 12 + kNormalisedCopyBytesPerVertex;  // the position and the build's copy
   l.budget_mb = max_memory_mb;
   return l;
 }

@@ -9,6 +9,10 @@
 
 namespace oc {
 
+// The double copy of a vertex's position the octree build makes (normalize_mesh), bytes: the
+// budget counts it with the mesh (read_limits_for_budget, mesh_budget_bytes).
+constexpr uint64_t kNormalisedCopyBytesPerVertex = 24;
+
 // Limits on reading one model. A reader refuses, with one line naming what did not fit, as
 // soon as either would be exceeded, before allocating for counts a header declares.
 struct ReadLimits {

@@ -29,6 +29,12 @@ inline uint64_t mesh_bytes(const Mesh& m) {
   return uint64_t(m.positions.size()) * sizeof(Vec3) + uint64_t(m.triangles.size()) * 12u;
 }
 
+// What a mesh about to be built into an octree costs the memory budget: the mesh and the double
+// copy of its positions the build makes, as read_limits_for_budget counts a vertex.
+inline uint64_t mesh_budget_bytes(const Mesh& m) {
+  return mesh_bytes(m) + uint64_t(m.positions.size()) * kNormalisedCopyBytesPerVertex;
+}
+
 // Checks a mesh loaded by any means: finite coordinates, indices in range, at least one
 // triangle. Throws oc::Error naming mesh.source.
 void validate_mesh(const Mesh& mesh);

@@ -12,7 +12,7 @@ namespace {
 // The octree's share: --max-octree-mb, or what the total budget leaves after the mesh and its
 // normalised copy, whichever is smaller (at least 1 MiB, so the refusal names a resolution).
 double octree_budget_mb(const BuildRequest& r, double memory_mb, const Mesh& mesh) {
-  const double used = double(mesh_bytes(mesh)) + 24.0 * double(mesh.positions.size());
+  const double used = double(mesh_budget_bytes(mesh));
   return std::max(1.0, std::min(r.max_octree_mb, memory_mb - used / 1048576.0));
 }
 }  // namespace
