@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # GUI test of `octocloud view` under Xvfb (Mesa llvmpipe), CPU backend, bundled bunny, 480x360.
-#   viewer_test.sh frames|interactive|layout|taps|wait|turntable|errors OCTOCLOUD [PYTHON]
+#   viewer_test.sh frames|interactive|layout|taps|wait|turntable|escape|errors OCTOCLOUD [PYTHON]
 # frames:      --frames N --screenshot: right size, shows the cloud (varied, unlike a view with the
 #              model out of sight), equal to `octocloud render` at the same settings; with the panel
 #              the window is the image plus the docked panel and status line, the image uncovered;
@@ -22,6 +22,7 @@
 #              same cache level), and Esc quits at once (the build cancelled).
 # turntable:   T spins the view on the CPU backend: within half a second the image differs from
 #              the still one, and half a second later again (each finished pass is shown).
+# escape:      Esc with a combo box open closes it and the viewer stays; Esc again quits (0).
 # errors:      no DISPLAY, unwritable screenshot, missing model, over-budget resolution: one clear
 #              message and exit status 1, never a crash.
 set -u
@@ -498,6 +499,37 @@ turntable_inner() {
   wait "$pid" || fail "the viewer exited with $?"
 }
 
+# ---- escape: Esc in an open combo box closes it and keeps the viewer; Esc again quits -------
+escape_inner() {
+  # 640x480 with the docked panel at the default scale: the Cloud section's "lighting" combo
+  # sits at (80, 315) of the window (a screenshot of this layout shows it there).
+  "$bin" view --backend cpu --size 640x480 --spp 2 > out.txt 2> err.txt &
+  local pid=$!
+  local wid
+  wid=$(timeout 30 xdotool search --sync --onlyvisible --name '^octocloud' | head -1)
+  if [ -z "$wid" ]; then
+    fail "no viewer window"
+    kill "$pid"
+    return
+  fi
+  xdotool windowfocus --sync "$wid"
+  sleep 2
+  xdotool mousemove --window "$wid" 80 315 click 1
+  sleep 0.8
+  xdotool key Escape
+  sleep 1
+  kill -0 "$pid" 2>/dev/null || fail "Esc with the combo box open closed the viewer"
+  xdotool mousemove --window "$wid" 600 250
+  xdotool key Escape
+  local t
+  for t in $(seq 1 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "$pid" 2>/dev/null; then
+    fail "Esc with nothing open did not quit"
+    kill "$pid"
+  fi
+  wait "$pid" || fail "the viewer exited with $?"
+}
+
 case $part in
   frames) frames_part ;;
   interactive)
@@ -505,15 +537,16 @@ case $part in
     xvfb bash "$here/$(basename "$0")" interactive-inner "$bin" "$py"
     exit $? ;;
   interactive-inner) interactive_inner ;;
-  layout | taps | wait | turntable)
+  layout | taps | wait | turntable | escape)
     xvfb bash "$here/$(basename "$0")" "$part-inner" "$bin" "$py"
     exit $? ;;
   layout-inner) layout_inner ;;
   taps-inner) taps_inner ;;
   wait-inner) wait_inner ;;
   turntable-inner) turntable_inner ;;
+  escape-inner) escape_inner ;;
   errors) errors_part ;;
-  *) echo "usage: $0 frames|interactive|layout|taps|wait|turntable|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
+  *) echo "usage: $0 frames|interactive|layout|taps|wait|turntable|escape|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
 esac
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"
