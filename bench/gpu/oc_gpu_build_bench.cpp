@@ -14,17 +14,14 @@
 #include <vector>
 
 #include "base/check.h"
+#include "bench/bench_stats.h"
 #include "mesh/mesh.h"
 #include "octree/build.h"
 #include "render/cuda/octree_build_cuda.h"
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using oc::bench::median;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -24,6 +24,7 @@
 #include "app/renderer_factory.h"
 #include "app/viewer_core/octree_builder_thread.h"
 #include "base/check.h"
+#include "bench/bench_stats.h"
 #include "mesh/mesh.h"
 #include "render/renderer.h"
 
@@ -35,11 +36,7 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using oc::bench::median;
 
 // Waits for the builder's latest result (polled every 0.5 ms, as fast as a frame loop could).
 oc::BuildResult wait_result(oc::OctreeBuilderThread& builder) {
