@@ -64,7 +64,7 @@ if(OC_WITH_CUDA)
 endif()
 
 # ---- layers: one library per folder (cmake/Layers.cmake checks that includes only go down) ---
-set(OC_LAYER_FOLDERS base mesh octree render render/cuda app app/viewer_core app/viewer app/main tests bench)
+set(OC_LAYER_FOLDERS base mesh octree octree/cuda render render/cuda app app/viewer_core app/viewer app/main tests bench)
 include(cmake/Layers.cmake)
 
 # Host/device base: macros, vectors, rays, exact arithmetic, checks, random numbers (headers).
@@ -74,6 +74,7 @@ oc_layer(oc_mesh mesh SOURCES mesh/input_limits.cpp mesh/mesh_load.cpp mesh/mesh
          DEPS oc_base LINK ZLIB::ZLIB)
 # The sparse octree: voxelisation, solid fill, flattening, the parametric traversal.
 oc_layer(oc_octree octree SOURCES octree/bricks.cpp octree/build.cpp octree/build_pipeline_cpu.cpp octree/coverage.cpp
+         octree/host_exec.cpp
          octree/leaf_boundary.cpp octree/resolution_budget.cpp octree/solid_fill.cpp
          DEPS oc_mesh LINK TBB::tbb)
 # Scene, camera, integrators, the renderer interface and the CPU backend.
@@ -84,16 +85,16 @@ oc_layer(oc_render render SOURCES render/camera.cpp render/cpu_renderer.cpp rend
 
 # The CUDA backend (same kernels as the CPU, launched on the GPU).
 if(OC_HAVE_CUDA)
-  # The GPU octree build (octree/build_pipeline.h): no register cap, under which its
-  # per-triangle kernels spill kilobytes; no FMA contraction, so it rounds as the CPU builder.
-  add_library(oc_octree_build_cuda STATIC render/cuda/octree_build_cuda.cu)
-  target_include_directories(oc_octree_build_cuda PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(oc_octree_build_cuda PUBLIC oc_octree CUDA::cudart_static)
-  target_compile_options(oc_octree_build_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo --fmad=false -Xptxas=-warn-spills --resource-usage>
-                                               $<$<AND:$<COMPILE_LANGUAGE:CUDA>,$<CONFIG:Debug>>:-G>)
-  target_compile_definitions(oc_octree_build_cuda PUBLIC $<$<CONFIG:Debug>:OC_CUDA_SYNC_CHECK=1>)
+  # The CUDA executor and the GPU octree build (octree/cuda: the pipeline of
+  # octree/build_pipeline.h): no register cap, under which its per-triangle kernels spill
+  # kilobytes; no FMA contraction, so it rounds as the CPU builder.
+  oc_layer(oc_octree_cuda octree/cuda SOURCES octree/cuda/octree_build_cuda.cu
+           DEPS oc_octree LINK CUDA::cudart_static)
+  target_compile_options(oc_octree_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo --fmad=false -Xptxas=-warn-spills --resource-usage>
+                                         $<$<AND:$<COMPILE_LANGUAGE:CUDA>,$<CONFIG:Debug>>:-G>)
+  target_compile_definitions(oc_octree_cuda PUBLIC $<$<CONFIG:Debug>:OC_CUDA_SYNC_CHECK=1>)
   oc_layer(oc_render_cuda render/cuda SOURCES render/cuda/cuda_renderer.cu render/cuda/trace_rays.cu
-           DEPS oc_render LINK CUDA::cudart_static oc_octree_build_cuda)
+           DEPS oc_render oc_octree_cuda LINK CUDA::cudart_static)
   target_compile_options(oc_render_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo -Xptxas=-warn-spills --resource-usage>
                                          $<$<AND:$<COMPILE_LANGUAGE:CUDA>,$<CONFIG:Debug>>:-G>)
   target_compile_definitions(oc_render_cuda PUBLIC OC_HAVE_CUDA=1 $<$<CONFIG:Debug>:OC_CUDA_SYNC_CHECK=1>)
@@ -113,7 +114,7 @@ endif()
 file(GLOB OC_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 # render/cuda is named under #if defined(OC_HAVE_CUDA) (app/renderer_factory.cpp), so the layer
 # may include it in a build without CUDA too.
-oc_layer(oc_app app SOURCES ${OC_APP_SOURCES} DEPS ${OC_RENDER_BACKENDS} OPTIONAL_INCLUDES render/cuda
+oc_layer(oc_app app SOURCES ${OC_APP_SOURCES} DEPS ${OC_RENDER_BACKENDS} OPTIONAL_INCLUDES render/cuda octree/cuda
          LINK nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::STB)
 # Tests and benchmarks find the checkout's assets through OC_SOURCE_DIR; the binary itself does
 # not: it carries the default scene's values and looks for assets beside its own location.

@@ -7,19 +7,10 @@
 #include "base/check.h"
 
 #if defined(OC_HAVE_CUDA)
-#include "render/cuda/octree_build_cuda.h"
+#include "octree/cuda/octree_build_cuda.h"
 #endif
 
 namespace oc {
-
-void BackendOctree::install(Renderer& renderer) const {
-  if (!on_device) {
-    renderer.set_octree(tree);
-    return;
-  }
-  if (!renderer.set_resident_octree(arrays))
-    throw Error("the renderer cannot take an octree in device memory");
-}
 
 namespace {
 
@@ -39,50 +30,6 @@ bool cpu_build_asked() {
 
 }  // namespace
 
-BackendOctree build_octree_for(const Renderer& renderer, const Mesh& mesh, const BuildOptions& opt,
-                               bool host_arrays) {
-  BackendOctree out;
-  const bool cpu_forced = cpu_build_asked() || host_arrays;
-#if defined(OC_HAVE_CUDA)
-  if (renderer.backend() == Backend::Cuda && !cpu_forced) {
-    validate_mesh(mesh);
-    check_octree_budget(normalize_mesh(mesh), opt);  // the CPU builder's refusal, unchanged
-    try {
-      auto builder = std::make_shared<CudaOctreeBuilder>();
-      builder->set_mesh(mesh);
-      const OctreeArrays& a = builder->build(opt, false);
-      out.on_device = true;
-      out.arrays = a;
-      out.owner = builder;
-      out.tree.header = a.header;
-      out.tree.fill = a.fill;
-      out.tree.brick_base = a.brick_base;
-      out.tree.file_center = a.file_center;
-      out.tree.scale = a.scale;
-      out.tree.build_seconds = builder->last_build_seconds();
-      std::ostringstream s;
-      s.precision(1);
-      s << std::fixed << "octree built on the GPU (" << double(a.peak_bytes) / 1048576.0
-        << " MiB peak device memory)";
-      out.note = s.str();
-      return out;
-    } catch (const Error& e) {
-      out.note = std::string("octree built on the CPU: the GPU build failed (") + e.what() + ")";
-    }
-  }
-#endif
-  if (out.note.empty())
-    out.note =
-        renderer.backend() == Backend::Cuda && cpu_forced
-            ? (host_arrays ? "octree built on the CPU (a split render hashes it in host memory)"
-               : kGpuBuildByDefault
-                   ? "octree built on the CPU (OC_OCTREE_BUILD=cpu)"
-                   : "octree built on the CPU (OC_OCTREE_BUILD=gpu builds it on the GPU)")
-            : "octree built on the CPU";
-  out.tree = build_octree(mesh, opt);
-  return out;
-}
-
 struct OctreeBuildSession::Impl {
 #if defined(OC_HAVE_CUDA)
   std::unique_ptr<CudaOctreeBuilder> gpu;
@@ -95,16 +42,14 @@ OctreeBuildSession::OctreeBuildSession() : impl_(std::make_unique<Impl>()) {}
 OctreeBuildSession::~OctreeBuildSession() = default;
 
 Octree OctreeBuildSession::build(const std::shared_ptr<const Mesh>& mesh, const BuildOptions& opt,
-                                 bool on_gpu, std::string* note) {
+                                 const BuildPlace& place, std::string* note) {
   OC_CHECK(mesh != nullptr);
-  if (cpu_build_asked()) on_gpu = false;
+  const bool on_gpu = place.gpu && !cpu_build_asked();
 #if defined(OC_HAVE_CUDA)
   Impl& m = *impl_;
   if (on_gpu && !m.gpu_failed) {
     validate_mesh(*mesh);
-    // No estimate first (host work over the mesh, most of a rebuild's time): the steps charge
-    // their memory before allocating; a refusal gives the CPU builder's message where its
-    // estimate refuses too.
+    if (place.estimate_first) check_octree_budget(normalize_mesh(*mesh), opt);
     bool over_budget = false;
     try {
       if (!m.gpu) m.gpu = std::make_unique<CudaOctreeBuilder>();
@@ -113,10 +58,24 @@ Octree OctreeBuildSession::build(const std::shared_ptr<const Mesh>& mesh, const 
         m.gpu->set_mesh(*mesh);
         m.mesh = mesh;
       }
-      m.gpu->build(opt, false, &over_budget);
-      Octree tree = m.gpu->download();  // the wireframe, stats and exports read the host copy
+      const OctreeArrays& a = m.gpu->build(opt, false, &over_budget);
+      Octree tree;
+      if (place.host_copy) {
+        tree = m.gpu->download();
+      } else {  // the header and counts only; the arrays stay on the device
+        tree.header = a.header;
+        tree.fill = a.fill;
+        tree.brick_base = a.brick_base;
+        tree.file_center = a.file_center;
+        tree.scale = a.scale;
+      }
+      tree.build_seconds = m.gpu->last_build_seconds();
+      std::ostringstream s;
+      s.precision(1);
+      s << std::fixed << "built on the GPU (" << double(a.peak_bytes) / 1048576.0
+        << " MiB peak device memory)";
       tree.device = m.gpu->take_result();
-      if (note) *note = "built on the GPU";
+      if (note) *note = s.str();
       return tree;
     } catch (const Error& e) {
       if (opt.cancel && opt.cancel->load()) throw;  // a cancel is not a failure
@@ -130,9 +89,38 @@ Octree OctreeBuildSession::build(const std::shared_ptr<const Mesh>& mesh, const 
     }
   }
 #endif
-  (void)on_gpu;  // without CUDA every build is the CPU builder's
-  if (note) *note = "built on the CPU";
+  if (note)
+    *note =
+        place.gpu && on_gpu != place.gpu
+            ? (kGpuBuildByDefault ? "built on the CPU (OC_OCTREE_BUILD=cpu)"
+                                  : "built on the CPU (OC_OCTREE_BUILD=gpu builds it on the GPU)")
+            : "built on the CPU";
   return build_octree(*mesh, opt);
+}
+
+Octree build_octree_for(const Renderer& renderer, const Mesh& mesh, const BuildOptions& opt,
+                        bool host_arrays, std::string* note) {
+  BuildPlace place;
+  place.gpu = renderer.backend() == Backend::Cuda && !host_arrays;
+  place.host_copy = false;
+  place.estimate_first = true;  // the estimate is reported, and a refusal allocates nothing
+  OctreeBuildSession session;
+  // The caller's mesh, not owned: the session only needs it for this build.
+  const std::shared_ptr<const Mesh> borrowed(&mesh, [](const Mesh*) {});
+  Octree tree = session.build(borrowed, opt, place, note);
+  if (note && renderer.backend() == Backend::Cuda && host_arrays)
+    *note = "built on the CPU (a split render hashes it in host memory)";
+  return tree;
+}
+
+size_t octree_node_bytes(const Octree& tree) {
+  return size_t(tree.header.node_count) * sizeof(OctreeNode);
+}
+
+size_t octree_coverage_bytes(const Octree& tree) {
+  if (tree.device && tree.nodes.empty())
+    return tree.device->coverage ? size_t(tree.header.leaf_count) : 0;
+  return tree.coverage_bytes();
 }
 
 }  // namespace oc

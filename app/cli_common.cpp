@@ -5,6 +5,8 @@
 
 #include "app/cli.h"
 #include "app/default_scene.h"
+#include "app/render_plan.h"
+#include "app/settings_json.h"
 #include "base/check.h"
 #include "mesh/input_limits.h"
 
@@ -42,47 +44,57 @@ void apply_default_scene(RenderJob& job) {
 }
 
 void add_render_flags(CLI::App& cmd, RenderFlags& f) {
+  // The settings' help from their rows (app/job_fields.h, render/scene_fields.h), with the
+  // default scene's values.
+  RenderJob d;
+  apply_default_scene(d);
+  const auto scene = [&](const char* key) { return flag_help(kSceneFields, d.scene, key); };
+  const auto camera = [&](const char* key) { return flag_help(kCameraFields, d.camera, key); };
+  const auto frame = [&](const char* key) { return flag_help(kFrameFields, d.frame, key); };
+  const auto build = [&](const char* key) { return flag_help(kBuildFields, d.build, key); };
+  const auto job = [&](const char* key) { return flag_help(kJobFields, d, key); };
   cmd.add_option("--scene", f.scene, "scene file (JSON); default: the bundled bunny scene");
   cmd.add_option("--model", f.model, "mesh file (.obj, .ply, .ply.gz); overrides the scene's");
-  f.o_res =
-      cmd.add_option("--res", f.res, "leaf edge in normalised model units (largest side = 1)");
-  cmd.add_option("--fill", f.fill, "shell | solid");
-  f.o_mb = cmd.add_option("--max-octree-mb", f.max_octree_mb,
-                          "refuse resolutions whose octree needs more (MiB)");
+  f.o_res = cmd.add_option("--res", f.res, build("resolution"));
+  cmd.add_option("--fill", f.fill, build("fill"));
+  f.o_mb = cmd.add_option("--max-octree-mb", f.max_octree_mb, build("max_octree_mb"));
   f.o_mm = cmd.add_option(
       "--max-memory-mb", f.max_memory_mb,
       "total memory budget: mesh, octree, light cache, images (MiB; default half the machine's)");
-  f.o_checkpoint = cmd.add_option("--checkpoint", f.checkpoint,
-                                  "write the image accumulated so far every SECONDS");
-  f.o_alpha = cmd.add_option("--alpha", f.alpha, "opacity per voxel (default 0.35)");
-  f.o_threshold = cmd.add_option("--threshold", f.threshold, "transmittance threshold (0 = off)");
-  f.o_spp = cmd.add_option("--spp", f.spp, "samples per pixel");
-  cmd.add_option("--size", f.size, "image size WxH");
-  cmd.add_option("--eye", f.eye, "camera position x,y,z (world units)");
-  cmd.add_option("--target", f.target, "camera target x,y,z");
-  cmd.add_option("--up", f.up, "camera up x,y,z");
-  f.o_fov = cmd.add_option("--fov", f.fov, "vertical field of view, degrees");
-  cmd.add_flag("--no-jitter", f.no_jitter, "rays through pixel centres");
-  f.o_seed = cmd.add_option("--seed", f.seed, "random seed (0 .. 2^32-1)");
-  cmd.add_option("--backend", f.backend, "cpu | cuda | auto (default auto)");
-  cmd.add_option("--light-cache", f.light_cache,
-                 "on | off: per-leaf light cache or shadow rays per voxel");
+  f.o_checkpoint =
+      cmd.add_option("--checkpoint", f.checkpoint,
+                     "write the image accumulated so far this often (seconds; default never)");
+  f.o_alpha = cmd.add_option("--alpha", f.alpha, scene("cloud.alpha"));
+  f.o_threshold = cmd.add_option("--threshold", f.threshold, scene("cloud.threshold"));
+  f.o_spp = cmd.add_option("--spp", f.spp, job("spp"));
+  cmd.add_option("--size", f.size,
+                 "image size WxH (pixels; in [1, 16384] each; default " +
+                     std::to_string(d.frame.width) + "x" + std::to_string(d.frame.height) + ")");
+  cmd.add_option("--eye", f.eye, camera("camera.eye"));
+  cmd.add_option("--target", f.target, camera("camera.target"));
+  cmd.add_option("--up", f.up, camera("camera.up"));
+  f.o_fov = cmd.add_option("--fov", f.fov, camera("camera.fov_y_deg"));
+  cmd.add_flag("--no-jitter", f.no_jitter, "rays through pixel centres (default: jittered)");
+  f.o_seed = cmd.add_option("--seed", f.seed, frame("seed"));
+  cmd.add_option("--backend", f.backend,
+                 "which renderer: the CPU, the GPU, or the GPU when usable (cpu | cuda | auto; "
+                 "default auto)");
+  cmd.add_option(
+      "--light-cache", f.light_cache,
+      "the per-leaf light cache, or shadow rays per voxel; on also keeps the cache where "
+      "shadow rays would cost less (on | off; default the scene's estimator)");
   f.o_lcs = cmd.add_option("--light-cache-samples", f.light_cache_samples,
-                           "light-sphere samples the cache averages per leaf (default 64)");
-  cmd.add_option("--aov", f.aov, "beauty | transmittance | count | optical-depth");
-  cmd.add_option("--medium", f.medium,
-                 "report | physical: the report's opacity per leaf, or extinction per unit length");
-  f.o_sigma_t = cmd.add_option("--sigma-t", f.sigma_t,
-                               "physical medium: extinction per world unit (default 20)");
-  cmd.add_option("--albedo", f.albedo, "cloud albedo R,G,B (physical: single-scattering albedo)");
-  f.o_g = cmd.add_option("--g", f.g, "physical medium: Henyey-Greenstein anisotropy, -1 < g < 1");
+                           scene("cloud.light_cache_samples"));
+  cmd.add_option("--aov", f.aov, frame("aov"));
+  cmd.add_option("--medium", f.medium, scene("cloud.model"));
+  f.o_sigma_t = cmd.add_option("--sigma-t", f.sigma_t, scene("cloud.sigma_t"));
+  cmd.add_option("--albedo", f.albedo, scene("cloud.albedo"));
+  f.o_g = cmd.add_option("--g", f.g, scene("cloud.g"));
   f.o_mvb = cmd.add_option("--max-volume-bounces", f.max_volume_bounces,
-                           "physical medium: scattering events per path (default 1024)");
-  cmd.add_option("--density", f.density,
-                 "physical medium: uniform | coverage (sigma_t times each leaf's solid fraction)");
-  f.o_exposure =
-      cmd.add_option("--exposure", f.exposure, "multiplies radiance before tone mapping");
-  cmd.add_option("--stats", f.stats, "write figures as JSON");
+                           scene("cloud.max_volume_bounces"));
+  cmd.add_option("--density", f.density, scene("cloud.density"));
+  f.o_exposure = cmd.add_option("--exposure", f.exposure, job("exposure"));
+  cmd.add_option("--stats", f.stats, "write the run's figures and settings as JSON");
 }
 
 double memory_budget_flag(double value, const CLI::Option* given) {
@@ -94,8 +106,7 @@ double memory_budget_flag(double value, const CLI::Option* given) {
 
 void fit_octree_budget(BuildOptions& options, double max_memory_mb, uint64_t used_bytes,
                        uint64_t frame_bytes) {
-  const double left_mb =
-      (max_memory_mb * 1048576.0 - double(used_bytes) - double(frame_bytes)) / 1048576.0;
+  const double left_mb = octree_share_mb(kUnbounded, max_memory_mb, used_bytes, frame_bytes);
   std::ostringstream note;
   note << "--max-memory-mb " << max_memory_mb << " less " << mib_text(double(used_bytes))
        << " for the mesh";

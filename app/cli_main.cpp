@@ -2,6 +2,7 @@
 
 #include "app/cli.h"
 #include "app/image_io.h"
+#include "app/settings_json.h"
 #include "base/check.h"
 
 namespace oc {
@@ -24,7 +25,7 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
       "                            the GPU build has run its tests on a GPU) or with the CPU\n"
       "                            builder (the reference, the default)\n"
       "  OC_CUDA_BLOCK=N           CUDA threads per block (a multiple of 32, 32..1024; default 64)\n"
-      "  OC_CUDA_DESIGN=wavefront  the report's wavefront design with stream compaction instead of\n"
+      "  OC_CUDA_DESIGN=wavefront  a wavefront design with stream compaction instead of\n"
       "                            the megakernel\n"
       "  OCTOCLOUD_ASSETS=DIR      where the bundled models and scenes are\n"
       "  XDG_STATE_HOME=DIR        where the viewer keeps its recent models");
@@ -67,6 +68,9 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
   CLI::App* exp = app.add_subcommand("export-leaves", "write every leaf box in world coordinates");
   add_export_flags(*exp, export_flags);
 
+  CLI::App* keys = app.add_subcommand(
+      "scene-keys", "list every scene-file key: meaning, unit, range, default (a Markdown table)");
+
   RenderFlags view_flags;
   ViewFlags view_only;
   CLI::App* view = app.add_subcommand("view", "open the interactive viewer");
@@ -97,7 +101,8 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
     return 0;
   }
   if (app.get_subcommands().empty()) {
-    std::cerr << "octocloud: give a command: render, merge, export-leaves or view (see octocloud "
+    std::cerr << "octocloud: give a command: render, merge, export-leaves, scene-keys or view (see "
+                 "octocloud "
                  "--help)\n";
     return 2;
   }
@@ -105,6 +110,12 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
     if (render->parsed()) return run_render(render_flags);
     if (exp->parsed()) return run_export(export_flags);
     if (merge->parsed()) return run_merge(merge_flags);
+    if (keys->parsed()) {
+      RenderJob defaults;
+      apply_default_scene(defaults);
+      std::cout << scene_keys_markdown(defaults);
+      return 0;
+    }
     if (view->parsed()) {
       if (!viewer) {
         std::cerr

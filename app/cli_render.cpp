@@ -20,7 +20,9 @@
 #include "app/image_io.h"
 #include "app/progress.h"
 #include "app/render_part.h"
+#include "app/render_plan.h"
 #include "app/renderer_factory.h"
+#include "app/settings_json.h"
 #include "app/temporary_folder.h"
 #include "app/turntable.h"
 #include "app/video_encode.h"
@@ -31,9 +33,6 @@ namespace oc {
 
 namespace {
 
-nlohmann::json vec_json(const Vec3& v) {
-  return {v.x, v.y, v.z};
-}
 nlohmann::json vec_json(const Vec3d& v) {
   return {v.x, v.y, v.z};
 }
@@ -81,12 +80,6 @@ struct InterruptHandlers {
     g_signals = 0;
   }
 };
-
-// Image buffers of a render: the accumulation (float4 a pixel) and the read-back and PNG copies,
-// on the host and for CUDA on the device; of the film's band of rows (all rows but for --tile).
-uint64_t frame_bytes(const RenderJob& job) {
-  return uint64_t(job.frame.width) * uint64_t(job.frame.band_rows()) * 64u;
-}
 
 constexpr long long kMaxTurntableFrames = 100000;
 
@@ -189,7 +182,7 @@ int run_render(const RenderFlags& f) {
   }
 
   // The build holds the mesh and its normalised copy (double precision) while it runs.
-  fit_octree_budget(job.build, job.max_memory_mb, mesh_budget_bytes(mesh), frame_bytes(job));
+  fit_octree_budget(job.build, job.max_memory_mb, mesh_budget_bytes(mesh), frame_bytes(job.frame));
   ProgressBar build_bar("octree");
   job.build.progress = [&](float x) { build_bar.update(x * 100.0, 100.0); };
   // Reported once the octree's estimate is known to fit (an error before stays one line), before
@@ -206,99 +199,48 @@ int run_render(const RenderFlags& f) {
   };
   // On the GPU (left in device memory) for the CUDA renderer, else on the CPU.
   // A split render's parts hash the octree's arrays (render_part.h): built in host memory.
-  const BackendOctree built = build_octree_for(*renderer, mesh, job.build, part);
-  const Octree& tree = built.tree;  // the header and counts; arrays only for a CPU build
+  std::string where;
+  const Octree tree = build_octree_for(*renderer, mesh, job.build, part, &where);
   build_bar.finish();
   std::cerr << "octree: depth " << tree.header.depth << ", " << tree.header.node_count << " nodes, "
-            << tree.header.leaf_count << " leaves, " << built.bytes() << " bytes, built in "
-            << tree.build_seconds << " s (" << built.note << ")\n";
+            << tree.header.leaf_count << " leaves, " << octree_node_bytes(tree)
+            << " bytes, built in " << tree.build_seconds << " s (octree " << where << ")\n";
 
   std::cerr << note << "\n";  // after the input is known good: an error stays one line
-  // The exact light cache costs leaves x samples shadow traversals up front; shadow rays cost
-  // about one traversal per voxel a path passes (~10 a path) per sample. Where the cache would cost
-  // more than the whole render's shadow rays (a fine resolution, a small image), shadow rays give
-  // the same expectation for less: used unless --light-cache on insists.
-  std::string estimator_reason = "as asked";
-  if (reads_light_cache(job.scene)) {
-    const double cache_cost =
-        double(tree.header.leaf_count) * std::max<uint32_t>(1, job.scene.light_cache_samples);
-    const double shadow_cost = double(job.frame.width) * job.frame.height * job.spp * 10.0;
-    if (cache_cost > shadow_cost && !job.light_cache_forced) {
-      job.scene.estimator = LightEstimator::ShadowRays;
-      std::ostringstream m;
-      m << "shadow rays: the light cache (" << tree.header.leaf_count << " leaves x "
-        << job.scene.light_cache_samples
-        << " samples) would cost more than this render's shadow rays (--light-cache on forces it)";
-      estimator_reason = m.str();
-      std::cerr << "light: " << estimator_reason << "\n";
-    }
-  }
-  if (reads_light_cache(job.scene)) {
-    // The stratified cache, made at once: a float per leaf, no scratch
-    // (render/light_cache_build.h).
-    const double cache_bytes = double(tree.header.leaf_count) * 4.0;
-    const uint32_t samples = std::max<uint32_t>(1, job.scene.light_cache_samples);
-    // On the CPU a shadow traversal takes about a microsecond a core: a cache of over 2^32 of
-    // them would run for hours (a GPU makes it in seconds). Refused rather than left to seem hung.
-    const double traversals = double(tree.header.leaf_count) * double(samples);
-    if (renderer->backend() == Backend::Cpu && traversals > 4294967296.0) {
-      std::ostringstream m;
-      m << "the light cache (" << tree.header.leaf_count << " leaves x " << samples
-        << " samples = " << traversals << " shadow traversals) would take hours on the CPU "
-        << "(about a microsecond each a core); lower cloud.light_cache_samples, use "
-           "--light-cache off, or --backend cuda";
-      throw Error(m.str());
-    }
-    const double used = double(mesh_bytes(mesh)) + double(built.bytes()) +
-                        double(built.coverage_bytes()) + double(frame_bytes(job));
-    if (used + cache_bytes > job.max_memory_mb * 1048576.0) {
-      std::ostringstream m;
-      m << "the light cache (" << tree.header.leaf_count << " leaves x " << samples
-        << " samples) needs " << mib_text(cache_bytes) << ", more than the "
-        << mib_text(std::max(0.0, job.max_memory_mb * 1048576.0 - used)) << " that --max-memory-mb "
-        << job.max_memory_mb
-        << " leaves after the mesh, the octree and the images (lower cloud.light_cache_samples or "
-           "use --light-cache off)";
-      throw Error(m.str());
-    }
-  }
-  {  // the backend's buffers, before they are allocated; a GPU's against its free memory
+  // The plan (app/render_plan.h): the estimator, the refusals, the backend's memory.
+  const EstimatorChoice choice = choose_light_estimator(job, tree.header.leaf_count);
+  job.scene.estimator = choice.estimator;
+  const std::string& estimator_reason = choice.reason;
+  if (choice.reason != "as asked") std::cerr << "light: " << choice.reason << "\n";
+  PlanFacts facts;
+  facts.backend = renderer->backend();
+  facts.leaves = tree.header.leaf_count;
+  facts.held_bytes = double(mesh_bytes(mesh)) + double(octree_node_bytes(tree)) +
+                     double(octree_coverage_bytes(tree)) + double(frame_bytes(job.frame));
+  uint64_t total_bytes = 0;
+  facts.device = renderer->device_memory(facts.device_free, total_bytes);
+  facts.device_name = renderer->device_name();
+  check_light_cache(job, facts);
+  {  // the backend's buffers, reported before they are allocated
     const BackendMemory need = backend_memory(tree, job.scene, job.frame);
-    uint64_t free_bytes = 0, total_bytes = 0;
-    const bool device = renderer->device_memory(free_bytes, total_bytes);
-    std::cerr << (device ? "GPU memory: " : "renderer memory: ") << mib_text(double(need.total()))
-              << " (octree " << mib_text(double(need.octree)) << ", image "
-              << mib_text(double(need.film)) << ", light cache "
+    std::cerr << (facts.device ? "GPU memory: " : "renderer memory: ")
+              << mib_text(double(need.total())) << " (octree " << mib_text(double(need.octree))
+              << ", image " << mib_text(double(need.film)) << ", light cache "
               << mib_text(double(need.light_cache)) << ")";
-    if (device) std::cerr << " of " << mib_text(double(free_bytes)) << " free";
+    if (facts.device) std::cerr << " of " << mib_text(double(facts.device_free)) << " free";
     std::cerr << "\n";
-    if (device && double(need.octree) > job.build.max_octree_mb * 1048576.0)
-      throw Error("the octree's GPU copy needs " + mib_text(double(need.octree)) +
-                  ", over the octree memory budget of " +
-                  mib_text(job.build.max_octree_mb * 1048576.0) +
-                  " (raise --max-octree-mb or coarsen --res)");
-    if (device && need.total() > free_bytes)
-      throw Error("the render needs " + mib_text(double(need.total())) + " of GPU memory (octree " +
-                  mib_text(double(need.octree)) + ", image " + mib_text(double(need.film)) +
-                  ", light cache " + mib_text(double(need.light_cache)) + "), more than the " +
-                  mib_text(double(free_bytes)) + " free on " + renderer->device_name() +
-                  " (coarsen --res, use --tile, or --backend cpu)");
+    check_backend_memory(need, job, facts);
   }
-  built.install(*renderer);
+  renderer->set_octree(tree);  // a GPU build's device arrays: copied within the device
   renderer->set_frame(job.scene, job.camera, job.frame);
   // What a part's pixels depend on, recorded beside it (after the estimator is chosen).
   const nlohmann::json identity = part ? render_identity(job, tree) : nlohmann::json();
 
-  // Passes of a few samples each: a progress bar, bounded work per call, and the points where
-  // an interrupt or a checkpoint takes the accumulation. The count per pass follows the whole
-  // image's size, not a tile's: the CPU sums a pass's samples before adding them to the film, so
-  // the same passes give a tile the very bits of the whole render.
-  const double image_pixels = double(job.frame.width) * job.frame.height;
+  // Passes of a few samples each (samples_per_pass): a progress bar, bounded work per call, and
+  // the points where an interrupt or a checkpoint takes the accumulation.
   const double pixels = double(job.frame.width) * job.frame.band_rows();  // the film's
   const uint32_t per_pass =
-      renderer->backend() == Backend::Cuda
-          ? std::max<uint32_t>(1, uint32_t(std::min(64.0, 4e7 / image_pixels)))
-          : std::max<uint32_t>(1, uint32_t(std::min(16.0, 2e5 / image_pixels)));
+      samples_per_pass(renderer->backend(), job.frame.width, job.frame.height);
   std::vector<float> rgb;
   double seconds = 0;
   std::string out = job.out;  // the image being rendered (a turntable's current frame)
@@ -344,9 +286,6 @@ int run_render(const RenderFlags& f) {
       if (turntable)
         s["turntable"] = {{"frames", f.turntable}, {"frame", frame_index}, {"out", job.out}};
       s["checkpoint"] = checkpoint;
-      s["aov"] = enum_name(kAovNames, job.frame.aov);
-      s["seed"] = job.frame.seed;
-      s["jitter"] = job.frame.jitter;
       s["render_seconds"] = seconds;
       s["samples_per_second"] = sps;
       s["dropped_samples"] = renderer->film().dropped_samples();
@@ -354,31 +293,21 @@ int run_render(const RenderFlags& f) {
       s["light_estimator_reason"] = estimator_reason;
       s["light_cache_seconds"] = renderer->stats().light_cache_seconds;
       s["max_memory_mb"] = job.max_memory_mb;
-      s["alpha"] = job.scene.alpha;
-      s["threshold"] = job.scene.threshold;
-      s["medium"] = {{"model", enum_name(kCloudModelNames, job.scene.model)},
-                     {"sigma_t", job.scene.sigma_t},
-                     {"albedo", vec_json(job.scene.cloud_albedo)},
-                     {"g", job.scene.g},
-                     {"density", enum_name(kDensityNames, job.scene.density)},
-                     {"max_volume_bounces", job.scene.max_volume_bounces}};
       s["model"] = job.model;
       s["mesh"] = {{"vertices", mesh.positions.size()},
                    {"triangles", mesh.triangles.size()},
                    {"file_bytes", file_bytes},
                    {"load_seconds", load_seconds}};
-      s["camera"] = {{"eye", vec_json(job.camera.eye)},
-                     {"target", vec_json(job.camera.target)},
-                     {"up", vec_json(job.camera.up)},
-                     {"fov_y_deg", job.camera.fov_y_deg}};
+      // Every setting as rendered (the estimator as chosen), in the scene file's keys.
+      s["settings"] = job_fields_json(job);
       s["octree"] = {{"resolution", tree.header.resolution},
                      {"fill", fill_name(tree.fill)},
                      {"depth", tree.header.depth},
                      {"nodes", tree.header.node_count},
                      {"leaves", tree.header.leaf_count},
-                     {"bytes", built.bytes()},
-                     {"coverage_bytes", built.coverage_bytes()},
-                     {"built_on", built.on_device ? "gpu" : "cpu"},
+                     {"bytes", octree_node_bytes(tree)},
+                     {"coverage_bytes", octree_coverage_bytes(tree)},
+                     {"built_on", tree.device ? "gpu" : "cpu"},
                      {"build_seconds", tree.build_seconds},
                      {"root_min", vec_json(tree.header.root_min)},
                      {"root_size", tree.header.root_size}};

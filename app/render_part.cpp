@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "app/atomic_file.h"
+#include "app/settings_json.h"
 #include "base/check.h"
-#include "base/field_count.h"
 #include "mesh/input_limits.h"
 
 namespace oc {
@@ -21,41 +21,6 @@ constexpr uint64_t kMaxPartInfoBytes = uint64_t(16) << 20;  // a description is 
 constexpr int64_t kMaxImageSide = 65536;                    // as the image readers allow
 
 using nlohmann::json;
-
-json vec_json(const Vec3& v) {
-  return {v.x, v.y, v.z};
-}
-
-// Every field of the scene (the guard fails when one is added and not written here).
-static_assert(field_count<Scene>() == 24, "Scene changed: update scene_json");
-json scene_json(const Scene& s) {
-  return {{"sky", vec_json(s.sky)},
-          {"ground", s.ground},
-          {"ground_y", s.ground_y},
-          {"ground_albedo", vec_json(s.ground_albedo)},
-          {"light_position", vec_json(s.light_position)},
-          {"light_intensity", vec_json(s.light_intensity)},
-          {"light_radius", s.light_radius},
-          {"sphere", s.sphere},
-          {"sphere_center", vec_json(s.sphere_center)},
-          {"sphere_radius", s.sphere_radius},
-          {"sphere_material", enum_name(kSphereMaterialNames, s.sphere_material)},
-          {"sphere_ior", s.sphere_ior},
-          {"sphere_tint", vec_json(s.sphere_tint)},
-          {"alpha", s.alpha},
-          {"cloud_albedo", vec_json(s.cloud_albedo)},
-          {"threshold", s.threshold},
-          {"light_estimator", enum_name(kEstimatorNames, s.estimator)},
-          {"light_cache_samples", s.light_cache_samples},
-          {"max_bounces", s.max_bounces},
-          {"medium", enum_name(kCloudModelNames, s.model)},
-          {"sigma_t", s.sigma_t},
-          {"g", s.g},
-          {"density", enum_name(kDensityNames, s.density)},
-          {"max_volume_bounces", s.max_volume_bounces}};
-}
-
-static_assert(field_count<Camera>() == 4, "Camera changed: update render_identity");
 
 template <class T>
 void hash_bytes(uint64_t& h, const std::vector<T>& v) {
@@ -163,18 +128,14 @@ std::string octree_content_hash(const Octree& tree) {
 }
 
 json render_identity(const RenderJob& job, const Octree& tree) {
-  return {{"scene", scene_json(job.scene)},
-          {"camera",
-           {{"eye", vec_json(job.camera.eye)},
-            {"target", vec_json(job.camera.target)},
-            {"up", vec_json(job.camera.up)},
-            {"fov_y_deg", job.camera.fov_y_deg}}},
-          {"frame",
-           {{"width", job.frame.width},
-            {"height", job.frame.height},
-            {"seed", job.frame.seed},
-            {"jitter", job.frame.jitter},
-            {"aov", enum_name(kAovNames, job.frame.aov)}}},
+  // The scene, camera and frame in the scene file's keys (the field tables), less the job's
+  // own rows (spp and exposure are the part's, recorded beside it) and the build's (below, as
+  // built).
+  json scene = json::object();
+  write_fields(kSceneFields, job.scene, scene);
+  write_fields(kCameraFields, job.camera, scene);
+  write_fields(kFrameFields, job.frame, scene);
+  return {{"scene", scene},
           {"octree",
            {{"resolution", tree.header.resolution},
             {"fill", fill_name(tree.fill)},

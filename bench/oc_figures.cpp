@@ -29,6 +29,7 @@
 #include "app/renderer_factory.h"
 #include "base/check.h"
 #include "octree/build.h"
+#include "render/integrator.h"  // the path tracer, run directly for the traversal figures
 #include "render/renderer.h"
 
 using namespace oc;

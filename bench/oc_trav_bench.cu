@@ -12,8 +12,8 @@
 #include <nanovdb/util/Ray.h>
 #ifdef __CUDACC__
 
-#include "render/cuda/device_buffer.h"
-#include "render/cuda/launch.cuh"
+#include "octree/cuda/device_buffer.h"
+#include "octree/cuda/launch.cuh"
 #endif
 
 #include <tbb/global_control.h>

@@ -1,5 +1,5 @@
 # One static library per folder, the folders forming the dependency graph (README, "Layout"):
-#   base <- mesh <- octree <- render <- render/cuda <- app <- app/viewer_core <- app/viewer <- app/main
+#   base <- mesh <- octree <- octree/cuda, render <- render/cuda <- app <- app/viewer_core <- app/viewer <- app/main
 # oc_layer(NAME DIR [SOURCES ...] [DEPS layer-libraries ...] [LINK other targets ...]
 #          [OPTIONAL_INCLUDES folders ...])
 # declares library NAME for folder DIR, public dependencies on DEPS and LINK. OPTIONAL_INCLUDES

@@ -71,7 +71,7 @@ const char* shader_source(const std::string& file_name) {
 ]=])
 
 oc_layer(oc_viewer app/viewer SOURCES ${OC_VIEWER_SOURCES} ${OC_SHADER_CPP} DEPS oc_viewer_core
-         OPTIONAL_INCLUDES render/cuda  # the interop surface, under OC_HAVE_CUDA
+         OPTIONAL_INCLUDES render/cuda octree/cuda  # the interop surface, under OC_HAVE_CUDA
          LINK oc_glad PkgConfig::GLFW PkgConfig::IMGUI Threads::Threads ${CMAKE_DL_LIBS})
 if(TARGET glm::glm)
   target_link_libraries(oc_viewer PUBLIC glm::glm)

@@ -1,6 +1,6 @@
 // The kernels of the data-parallel octree build (octree/build_pipeline.h): functors with an OC_HD
 // operator()(index), run by the CPU's parallel-for (octree/build_pipeline_cpu.h) or by a CUDA
-// launch (render/cuda/octree_build_cuda.cu). Every pointer is memory of the executor's kind
+// launch (octree/cuda/octree_build_cuda.cu). Every pointer is memory of the executor's kind
 // (host or device). Each kernel reproduces one step of the CPU builder (octree/build.cpp,
 // solid_fill.cpp, coverage.cpp, bricks.cpp) with the same per-element code, so the result is the
 // same to the byte.

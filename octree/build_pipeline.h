@@ -1,6 +1,6 @@
 // The octree build as data-parallel steps over an executor, written once: the CPU executor
 // (octree/build_pipeline_cpu.h, TBB over host memory) proves it equal to the CPU builder
-// (octree/build.cpp) here, the CUDA executor (render/cuda/octree_build_cuda.h, launches and CUB
+// (octree/build.cpp) here, the CUDA executor (octree/cuda/octree_build_cuda.h, launches and CUB
 // over device memory) runs it on the GPU and leaves the result there. Host code (the kernels of
 // octree/build_kernels.h run on the executor). The steps:
 //   1. vertices to cell units; every triangle's overlapped cells (count, scan, emit);

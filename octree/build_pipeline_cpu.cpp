@@ -1,44 +1,16 @@
-// The CPU executor of the octree pipeline (octree/build_pipeline_cpu.h).
+// The octree pipeline on the CPU executor (octree/build_pipeline_cpu.h).
 #include "octree/build_pipeline_cpu.h"
 
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
-
 #include <chrono>
-#include <utility>
 
 namespace oc {
 
-void CpuBuildExec::parallel_ranges(uint32_t n, const std::function<void(uint32_t, uint32_t)>& f) {
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 256),
-                    [&](const tbb::blocked_range<uint32_t>& r) { f(r.begin(), r.end()); });
-}
-
-void CpuBuildExec::sort_keys(Buffer<uint64_t>& keys, uint32_t n, int) {
-  tbb::parallel_sort(keys.get(), keys.get() + n);
-}
-
-// Stable by key: sorted by (key, original index), then the values follow.
-void CpuBuildExec::sort_pairs(Buffer<uint64_t>& keys, Buffer<uint64_t>& values, uint32_t n, int) {
-  std::vector<std::pair<uint64_t, uint32_t>> order(n);
-  uint64_t* k = keys.get();
-  uint64_t* v = values.get();
-  tbb::parallel_for(uint32_t(0), n, [&](uint32_t i) { order[i] = {k[i], i}; });
-  tbb::parallel_sort(order.begin(), order.end());
-  std::vector<uint64_t> moved(n);
-  tbb::parallel_for(uint32_t(0), n, [&](uint32_t i) { moved[i] = v[order[i].second]; });
-  tbb::parallel_for(uint32_t(0), n, [&](uint32_t i) {
-    k[i] = order[i].first;
-    v[i] = moved[i];
-  });
-}
-
 Octree build_octree_pipeline_cpu(const Mesh& mesh, const BuildOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  CpuBuildExec ex;
-  PipelineMesh<CpuBuildExec> pm;
+  HostExec ex;
+  PipelineMesh<HostExec> pm;
   pm.upload(ex, mesh);
-  const PipelineOctree<CpuBuildExec> t = build_octree_pipeline(ex, pm, mesh, opt);
+  const PipelineOctree<HostExec> t = build_octree_pipeline(ex, pm, mesh, opt);
   Octree o = download_octree(ex, t);
   o.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return o;

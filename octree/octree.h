@@ -67,7 +67,7 @@ struct OctreeView {
 };
 
 // A built octree's arrays by pointer, in one memory (host, or device where the GPU build left
-// them: render/cuda/octree_build_cuda.h); the owner keeps them alive. What a renderer copies
+// them: octree/cuda/octree_build_cuda.h); the owner keeps them alive. What a renderer copies
 // within its own memory, and what the stats read (the header and the counts).
 struct OctreeArrays {
   OctreeHeader header;

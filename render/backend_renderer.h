@@ -2,19 +2,24 @@
 // with CpuDevice (render/cpu_renderer.cpp: TBB over host memory), the CUDA backend with
 // CudaDevice (render/cuda/cuda_renderer.cu: launches over device memory). Host code only.
 //
-// A Device provides:
-//   static constexpr Backend kBackend;       which backend it is
-//   static constexpr bool kHostMemory;       whether its buffers are host memory
-//   template <class T> using Buffer = ...;   owning storage: resize(count, what), get(), size(),
-//   swap() std::string name() const; void for_each(n, kernel, what);           kernel(i) for i < n
-//   (may run asynchronously) double timed(f);                          runs f, waits for its
-//   kernels, returns seconds void synchronize();                       waits for every kernel so
-//   far void upload(Buffer<T>&, const std::vector<T>&, what), download(const Buffer<T>&,
-//   std::vector<T>&), copy_to_host(const Buffer<T>&, T* host, count), fill_zero(Buffer<T>&),
-//   (device memory only) copy_within(Buffer<T>&, const T* same_memory, count, what) bool
-//   custom_pass(params, film, first, spp);  true when it rendered the pass its own way
-//   bool memory(free, total) const;          a device's own memory now (false: host memory)
-//   void check_room(bytes, what) const;      throws before allocating what the device cannot hold
+// A Device provides (clang-format is kept off the list so that it stays one entry a line):
+// clang-format off
+//   static constexpr Backend kBackend;        which backend it is
+//   static constexpr bool kHostMemory;        whether its buffers are host memory
+//   template <class T> using Buffer = ...;    owning storage: resize(count, what), get(), size(), swap()
+//   std::string name() const;
+//   void for_each(n, kernel, what);           kernel(i) for i < n (may run asynchronously)
+//   double timed(f);                          runs f, waits for its kernels, returns seconds
+//   void synchronize();                       waits for every kernel so far
+//   void upload(Buffer<T>&, const std::vector<T>&, what);
+//   void download(const Buffer<T>&, std::vector<T>&);
+//   void copy_to_host(const Buffer<T>&, T* host, count);
+//   void fill_zero(Buffer<T>&);
+//   void copy_within(Buffer<T>&, const T* same_memory, count, what);   device memory only
+//   bool custom_pass(params, film, first, spp);   true when it rendered the pass its own way
+//   bool memory(free, total) const;           a device's own memory now (false: host memory)
+//   void check_room(bytes, what) const;       throws before allocating what the device cannot hold
+// clang-format on
 #pragma once
 
 #include <algorithm>
@@ -280,7 +285,7 @@ class BackendRenderer final : public Renderer {
     return make_render_params(view, cache_valid_ ? cache_.get() : nullptr,
                               have_coverage_ ? coverage_.get() : nullptr, scene_, camera_, frame_);
   }
-  // Only a beauty render of the report's model with the cache estimator reads the cache: AOVs,
+  // Only a beauty render of the opacity model with the cache estimator reads the cache: AOVs,
   // shadow rays and the physical medium never build it. Deferred (the viewer builds the cache on
   // another thread, set_light_cache): nothing is built here, and until the cache arrives the
   // pass renders with shadow rays (params() passes no cache), which have the same expectation.

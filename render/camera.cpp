@@ -1,15 +1,12 @@
 #include "render/camera.h"
 
-#include "base/field_count.h"
+#include "render/scene_fields.h"
 
 namespace oc {
 
-static_assert(field_count<Camera>() == 4, "Camera changed: update operator==");
-
+// Every row of the table (render/scene_fields.h, guarded there).
 bool operator==(const Camera& a, const Camera& b) {
-  auto same = [](const Vec3& x, const Vec3& y) { return x.x == y.x && x.y == y.y && x.z == y.z; };
-  return same(a.eye, b.eye) && same(a.target, b.target) && same(a.up, b.up) &&
-         a.fov_y_deg == b.fov_y_deg;
+  return fields_equal(kCameraFields, a, b);
 }
 
 CameraFrame make_camera_frame(const Camera& cam, int width, int height) {

@@ -1,9 +1,7 @@
 // The CPU backend's Device policy (render/backend_renderer.h): host memory and TBB's
-// parallel_for. Used by the CPU renderer and by the light cache built off the renderer
-// (render/light_cache_host.h). Host code.
+// parallel_for, through the CPU executor. Used by the CPU renderer and by the light cache built off
+// the renderer (render/light_cache_host.h). Host code.
 #pragma once
-
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -12,44 +10,20 @@
 #include <thread>
 #include <vector>
 
+#include "octree/host_exec.h"
 #include "render/renderer.h"
 
 namespace oc {
 
-// Host memory: a std::vector behind the Buffer interface of backend_renderer.h.
-template <class T>
-class HostBuffer {
- public:
-  void resize(size_t count, const char* /*what*/) { v_.resize(count); }
-  T* get() { return v_.data(); }
-  const T* get() const { return v_.data(); }
-  size_t size() const { return v_.size(); }
-  void swap(HostBuffer& o) noexcept { v_.swap(o.v_); }
-  std::vector<T>& vector() { return v_; }
-  const std::vector<T>& vector() const { return v_; }
-
- private:
-  std::vector<T> v_;
-};
-
-class CpuDevice {
+// The CPU executor (octree/host_exec.h: TBB over host memory, HostBuffer) with the renderer's
+// verbs.
+class CpuDevice : public HostExec {
  public:
   static constexpr Backend kBackend = Backend::Cpu;
   static constexpr bool kHostMemory = true;
-  template <class T>
-  using Buffer = HostBuffer<T>;
 
   std::string name() const {
     return "CPU (" + std::to_string(std::thread::hardware_concurrency()) + " threads)";
-  }
-
-  // Synchronous: returns when every kernel(i) has run.
-  template <class Kernel>
-  void for_each(uint32_t n, const Kernel& k, const char* /*what*/) {
-    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 64),
-                      [&](const tbb::blocked_range<uint32_t>& r) {
-                        for (uint32_t i = r.begin(); i != r.end(); ++i) k(i);
-                      });
   }
   template <class F>
   double timed(F&& f) {
@@ -57,19 +31,9 @@ class CpuDevice {
     f();
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  void synchronize() {}
-
-  template <class T>
-  void upload(Buffer<T>& b, const std::vector<T>& host, const char*) {
-    b.vector() = host;
-  }
-  template <class T>
-  void download(const Buffer<T>& b, std::vector<T>& host) {
-    host = b.vector();
-  }
   template <class T>
   void copy_to_host(const Buffer<T>& b, T* host, size_t count) {
-    std::memcpy(host, b.get(), count * sizeof(T));
+    download(b, host, count);
   }
   template <class T>
   void fill_zero(Buffer<T>& b) {

@@ -1,5 +1,5 @@
 // The per-sample path tracer, written once for the CPU and the CUDA backend (docs/method.md,
-// sections 3, 4 and 7): the report's front-to-back compositing of the octree's leaves
+// sections 3, 4 and 7): front-to-back compositing of the octree's leaves
 // (equations 5-9) or the physical medium (render/medium.h), a
 // Lambertian ground, an optional glass or mirror sphere, a point light sampled on its sphere,
 // a constant sky, at most max_bounces bounces with Russian roulette, and the transmittance
@@ -99,10 +99,10 @@ OC_HD OC_INLINE LeafExtinction leaf_extinction(const RenderParams& p) {
 #else
 #define OC_SHADOW_LINKAGE inline
 #endif
-// The cloud's model is a template parameter (one compiled path per model, so the report's kernel
-// carries none of the physical medium's registers); the functions without it dispatch on
+// The cloud's model is a template parameter (one compiled path per model, so the opacity model's
+// kernel carries none of the physical medium's registers); the functions without it dispatch on
 // p.scene.model.
-// cutoff (the report's model only): a transmittance under it counts as 0, as under the scene's
+// cutoff (the opacity model only): a transmittance under it counts as 0, as under the scene's
 // threshold, so that the traversal stops there (the light cache's, render/light_cache_method.h).
 template <CloudModel M>
 OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, const Vec3& x,
@@ -128,7 +128,7 @@ OC_HD inline float shadow_transmittance(const RenderParams& p, const Vec3& x, co
                                         uint32_t skip_leaf) {
   return p.scene.model == CloudModel::Physical
              ? shadow_transmittance_for<CloudModel::Physical>(p, x, y, skip_leaf)
-             : shadow_transmittance_for<CloudModel::Report>(p, x, y, skip_leaf);
+             : shadow_transmittance_for<CloudModel::OpacityPerLeaf>(p, x, y, skip_leaf);
 }
 
 // Front-to-back compositing of voxels lit by the point light (equations 7 and 8).
@@ -149,8 +149,8 @@ struct CompositeVisitor {
       const Vec3 x = leaf_center(p->tree.header, cell);
       const Vec3 y = sample_light(s, *rng);
       const Vec3 to_light = y - x;
-      arrival =
-          shadow_transmittance_for<CloudModel::Report>(*p, x, y, leaf) / dot(to_light, to_light);
+      arrival = shadow_transmittance_for<CloudModel::OpacityPerLeaf>(*p, x, y, leaf) /
+                dot(to_light, to_light);
     }
     const Vec3 c = s.cloud_albedo * s.light_intensity * arrival;
     radiance += c * (transmittance * s.alpha);
@@ -377,12 +377,12 @@ OC_HD inline void path_step(const RenderParams& p, PathState& st) {
   if (p.scene.model == CloudModel::Physical)
     path_step_for<CloudModel::Physical>(p, st);
   else
-    path_step_for<CloudModel::Report>(p, st);
+    path_step_for<CloudModel::OpacityPerLeaf>(p, st);
 }
 
 // The AOVs: one value of the primary ray, in all three channels.
 // Optical depth and transmittance read the physical medium's sigma_t and density; transmittance
-// in the report's model is (1 - alpha)^count.
+// in the opacity model is (1 - alpha)^count.
 OC_HD OC_INLINE Vec3 render_aov(const RenderParams& p, const Ray& ray) {
   if (p.aov == Aov::Count) {
     CountVisitor v;
@@ -416,7 +416,7 @@ OC_HD inline Vec3 render_sample(const RenderParams& p, int i, int j, uint32_t sa
   if (p.aov != Aov::Beauty) return render_aov(p, path_begin(p, i, j, sample).ray);
   return p.scene.model == CloudModel::Physical
              ? beauty_sample_for<CloudModel::Physical>(p, i, j, sample)
-             : beauty_sample_for<CloudModel::Report>(p, i, j, sample);
+             : beauty_sample_for<CloudModel::OpacityPerLeaf>(p, i, j, sample);
 }
 
 }  // namespace oc

@@ -1,5 +1,5 @@
 // Kernels written once: functors with an OC_HD operator()(index), run by the CPU backend's
-// parallel-for or by a CUDA launch (render/cuda/launch.cuh).
+// parallel-for or by a CUDA launch (octree/cuda/launch.cuh).
 #pragma once
 
 #include <cstdint>
@@ -12,9 +12,9 @@
 namespace oc {
 
 // Adds `samples` samples to every pixel of the film (render/film.h): the beauty of cloud model
-// M, or (M unused) the AOVs. One compiled kernel each, so the report's beauty kernel carries no
-// register of the physical medium or of the AOVs; with_render_pass_kernel picks the frame's.
-enum class PassKind { ReportBeauty, PhysicalBeauty, Aov };
+// M, or (M unused) the AOVs. One compiled kernel each, so the opacity model's beauty kernel carries
+// no register of the physical medium or of the AOVs; with_render_pass_kernel picks the frame's.
+enum class PassKind { OpacityBeauty, PhysicalBeauty, Aov };
 
 template <PassKind K>
 struct RenderPassKernel {
@@ -29,8 +29,8 @@ struct RenderPassKernel {
     double pass[kFilmSlots] = {0.0, 0.0, 0.0, 0.0};
     for (uint32_t s = 0; s < samples; ++s) {
       const uint32_t n = params.sample_offset + first_sample + s;
-      if constexpr (K == PassKind::ReportBeauty)
-        accumulate_sample(pass, beauty_sample_for<CloudModel::Report>(params, i, j, n));
+      if constexpr (K == PassKind::OpacityBeauty)
+        accumulate_sample(pass, beauty_sample_for<CloudModel::OpacityPerLeaf>(params, i, j, n));
       else if constexpr (K == PassKind::PhysicalBeauty)
         accumulate_sample(pass, beauty_sample_for<CloudModel::Physical>(params, i, j, n));
       else
@@ -51,7 +51,7 @@ void with_render_pass_kernel(const RenderParams& p, const FilmView& film, uint32
   else if (p.scene.model == CloudModel::Physical)
     launch(RenderPassKernel<PassKind::PhysicalBeauty>{p, film, first, samples});
   else
-    launch(RenderPassKernel<PassKind::ReportBeauty>{p, film, first, samples});
+    launch(RenderPassKernel<PassKind::OpacityBeauty>{p, film, first, samples});
 }
 
 // The exact per-leaf light cache: the mean over light_cache_samples points y on the light's sphere
@@ -89,7 +89,7 @@ struct LightCachePartialKernel {
     for (uint32_t k = begin; k < end; ++k) {
       const Vec3 y = sample_light(params.scene, rng);
       const Vec3 to_light = y - x;
-      sum += shadow_transmittance_for<CloudModel::Report>(params, x, y, leaf) /
+      sum += shadow_transmittance_for<CloudModel::OpacityPerLeaf>(params, x, y, leaf) /
              dot(to_light, to_light);
     }
     partial[index] = sum;
@@ -135,8 +135,8 @@ struct LightCacheKernel {
     for (uint32_t k = k_begin; k < k_end; ++k) {
       const Vec3 y = light_point(s.light_position, s.light_radius, k, shift1, shift2);
       const Vec3 to_light = y - x;
-      const float t =
-          shadow_transmittance_for<CloudModel::Report>(params, x, y, leaf, kLightCacheCutoff);
+      const float t = shadow_transmittance_for<CloudModel::OpacityPerLeaf>(params, x, y, leaf,
+                                                                           kLightCacheCutoff);
       sum += double(t / dot(to_light, to_light));
     }
     if (sums) sums[leaf] = sum;

@@ -3,8 +3,8 @@
 #include <cstring>
 
 #include "base/check.h"
-#include "base/field_count.h"
 #include "render/kernels.h"
+#include "render/scene_fields.h"
 
 namespace oc {
 
@@ -15,19 +15,21 @@ const char* backend_name(Backend b) {
   return enum_name(kBackendNames, b);
 }
 
-static_assert(field_count<FrameSettings>() == 8, "FrameSettings changed: update operator==");
-
+// Every row of the table (render/scene_fields.h, guarded there), the band's rows included.
 bool operator==(const FrameSettings& a, const FrameSettings& b) {
-  return a.width == b.width && a.height == b.height && a.seed == b.seed && a.jitter == b.jitter &&
-         a.aov == b.aov && a.row_begin == b.row_begin && a.rows == b.rows &&
-         a.first_sample == b.first_sample;
+  return fields_equal(kFrameFields, a, b);
 }
 
 BackendMemory backend_memory(const Octree& tree, const Scene& scene, const FrameSettings& frame) {
   BackendMemory m;
-  m.octree = uint64_t(tree.brick_base) * sizeof(OctreeNode) +
-             uint64_t(tree.bricks.size()) * sizeof(OctreeBrick) +
-             uint64_t(tree.leaf_codes.size()) * sizeof(uint64_t) + uint64_t(tree.coverage.size());
+  // The counts of the arrays where they are: a GPU build leaves only the header on the host.
+  const bool on_device = tree.device && tree.nodes.empty();
+  const uint64_t bricks = on_device ? tree.device->brick_count : tree.bricks.size();
+  const uint64_t codes = on_device ? tree.header.leaf_count : tree.leaf_codes.size();
+  const uint64_t coverage =
+      on_device ? (tree.device->coverage ? tree.header.leaf_count : 0) : tree.coverage.size();
+  m.octree = uint64_t(tree.brick_base) * sizeof(OctreeNode) + bricks * sizeof(OctreeBrick) +
+             codes * sizeof(uint64_t) + coverage;
   const uint64_t pixels = uint64_t(frame.width) * uint64_t(frame.band_rows());
   m.film = pixels * (kFilmSlots * sizeof(double) + 4u);
   if (frame.aov == Aov::Beauty && reads_light_cache(scene))

@@ -12,7 +12,6 @@
 #include "octree/octree.h"
 #include "render/camera.h"
 #include "render/film.h"
-#include "render/integrator.h"
 #include "render/light_cache_method.h"
 #include "render/scene.h"
 
@@ -62,6 +61,7 @@ struct BackendMemory {
 };
 BackendMemory backend_memory(const Octree& tree, const Scene& scene, const FrameSettings& frame);
 struct LightCacheReport;  // render/light_cache_build.h
+struct RenderParams;      // render/integrator.h (the path tracer, not needed to drive a renderer)
 
 class Renderer {
  public:
@@ -127,10 +127,10 @@ RenderParams make_render_params(const OctreeView& tree, const float* light_cache
                                 const uint8_t* coverage, const Scene& scene, const Camera& camera,
                                 const FrameSettings& frame);
 
-// Whether a scene's beauty render reads the per-leaf light cache: the report's model with the
+// Whether a scene's beauty render reads the per-leaf light cache: the opacity model with the
 // cache estimator.
 inline bool reads_light_cache(const Scene& s) {
-  return s.model == CloudModel::Report && s.estimator == LightEstimator::LightCache;
+  return s.model == CloudModel::OpacityPerLeaf && s.estimator == LightEstimator::LightCache;
 }
 
 }  // namespace oc

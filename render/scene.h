@@ -14,9 +14,10 @@ namespace oc {
 enum class SphereMaterial : uint32_t { Glass = 0, Mirror = 1 };
 enum class Aov : uint32_t { Beauty = 0, Transmittance = 1, Count = 2, OpticalDepth = 3 };
 enum class LightEstimator : uint32_t { ShadowRays = 0, LightCache = 1 };
-// The cloud's model: the report's (a fixed opacity per leaf crossed) or a physical medium
-// (extinction per unit length, multiple scattering; docs/method.md, section 7).
-enum class CloudModel : uint32_t { Report = 0, Physical = 1 };
+// The cloud's model: a fixed opacity alpha per leaf a ray crosses (docs/method.md, section 3:
+// the model of the report octocloud started from) or a physical medium (extinction per unit
+// length, multiple scattering; section 7).
+enum class CloudModel : uint32_t { OpacityPerLeaf = 0, Physical = 1 };
 // How the physical medium fills a leaf: sigma_t everywhere, or sigma_t times the leaf's coverage
 // (the fraction of the leaf inside the mesh's solid, built with the octree).
 enum class Density : uint32_t { Uniform = 0, Coverage = 1 };
@@ -29,8 +30,11 @@ constexpr EnumName<Aov> kAovNames[] = {{Aov::Beauty, "beauty"},
                                        {Aov::Transmittance, "transmittance"},
                                        {Aov::Count, "count"},
                                        {Aov::OpticalDepth, "optical-depth"}};
-constexpr EnumName<CloudModel> kCloudModelNames[] = {{CloudModel::Report, "report"},
-                                                     {CloudModel::Physical, "physical"}};
+// "report", the opacity model's first name, still reads (scene files, --medium); it is written
+// "opacity".
+constexpr EnumName<CloudModel> kCloudModelNames[] = {{CloudModel::OpacityPerLeaf, "opacity"},
+                                                     {CloudModel::Physical, "physical"},
+                                                     {CloudModel::OpacityPerLeaf, "report"}};
 constexpr EnumName<Density> kDensityNames[] = {{Density::Uniform, "uniform"},
                                                {Density::Coverage, "coverage"}};
 constexpr EnumName<LightEstimator> kEstimatorNames[] = {{LightEstimator::ShadowRays, "shadow"},
@@ -68,8 +72,8 @@ struct Scene {
   // The physical medium (model == Physical): extinction sigma_t per world unit in every leaf
   // (times the leaf's coverage with Density::Coverage), single-scattering albedo cloud_albedo,
   // Henyey-Greenstein anisotropy g in (-1, 1), at most max_volume_bounces scattering events per
-  // path (Russian roulette from the fourth on). alpha and estimator belong to the report's model.
-  CloudModel model = CloudModel::Report;
+  // path (Russian roulette from the fourth on). alpha and estimator belong to the opacity model.
+  CloudModel model = CloudModel::OpacityPerLeaf;
   float sigma_t = 20.0f;
   float g = 0.0f;
   Density density = Density::Uniform;

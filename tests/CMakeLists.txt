@@ -64,6 +64,23 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/split_merge_test.sh)
            $<TARGET_FILE:octocloud> ${PROJECT_SOURCE_DIR}/assets)
 endif()
 
+# The field tables' guard (base/field_table.h): a struct with a field its table lacks does not
+# compile, and says which struct; the same probe without the extra field compiles.
+add_test(NAME fields.guard_compiles
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -I${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/fields/field_guard_probe.cpp)
+add_test(NAME fields.guard_stops_a_field_without_row
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -DOC_PROBE_NEW_FIELD
+                 -I${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/fields/field_guard_probe.cpp)
+set_tests_properties(fields.guard_stops_a_field_without_row PROPERTIES
+  PASS_REGULAR_EXPRESSION "ProbeSettings: a field has no row")
+
+# The README's render-flags and scene-keys tables are what the binary says (its --help and
+# scene-keys, made from the field tables).
+add_test(NAME docs.readme_tables
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/readme-tables.py
+                 $<TARGET_FILE:octocloud> ${PROJECT_SOURCE_DIR}/README.md --check)
+
 # The layer check (cmake/check_layers.cmake) on probe files, with the real layers' rules: an
 # upward include is refused with a message naming it, includes that go down pass.
 get_property(OC_OCTREE_ALLOWED GLOBAL PROPERTY OC_LAYER_ALLOWED_oc_octree)

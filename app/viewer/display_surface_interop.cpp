@@ -10,7 +10,7 @@
 #include <cuda_runtime.h>
 
 #include "app/viewer/gl_check.h"
-#include "render/cuda/cuda_check.h"
+#include "octree/cuda/cuda_check.h"
 #endif
 
 namespace oc {

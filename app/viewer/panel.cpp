@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "app/job_fields.h"
 #include "app/render_job.h"
 #include "app/viewer/panel_file.h"
 #include "app/viewer_core/colormap.h"
@@ -40,6 +41,47 @@ void wrapped_colored(const ImVec4& color, const std::string& text) {
 const ImVec4 kRed(1.0f, 0.45f, 0.4f, 1.0f), kGrey(0.7f, 0.7f, 0.7f, 1.0f),
     kGreen(0.5f, 0.9f, 0.5f, 1.0f), kYellow(1.0f, 0.85f, 0.35f, 1.0f);
 
+// Widgets whose range, scale and tooltip are the field's row (render/scene_fields.h,
+// app/job_fields.h): the panel and the scene file agree on what a value may be.
+template <class S, size_t N>
+const Field<S>& row(const Field<S> (&table)[N], const char* key) {
+  const Field<S>* f = find_field(table, key);
+  if (!f) throw Error(std::string("no field row for ") + key);
+  return *f;
+}
+template <class S>
+int slider_flags(const Field<S>& f) {
+  return ImGuiSliderFlags_AlwaysClamp |
+         ((f.flags & kFieldLogUi) ? ImGuiSliderFlags_Logarithmic : 0);
+}
+template <class S>
+void row_tooltip(const Field<S>& f) {
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", f.help);
+}
+template <class S>
+bool row_slider(const char* label, const Field<S>& f, float& v, const char* format) {
+  const bool changed =
+      ImGui::SliderFloat(label, &v, f.panel_lo(), f.panel_hi(), format, slider_flags(f));
+  row_tooltip(f);
+  return changed;
+}
+template <class S>
+bool row_slider(const char* label, const Field<S>& f, uint32_t& v) {
+  int x = int(std::min<uint32_t>(v, uint32_t(INT32_MAX)));
+  const bool changed =
+      ImGui::SliderInt(label, &x, int(f.panel_lo()), int(f.panel_hi()), "%d", slider_flags(f));
+  if (changed) v = uint32_t(std::max(x, int(f.panel_lo())));
+  row_tooltip(f);
+  return changed;
+}
+template <class S>
+bool row_drag3(const char* label, const Field<S>& f, Vec3& v, float speed) {
+  const bool changed = ImGui::DragFloat3(label, &v.x, speed, f.panel_lo(), f.panel_hi(), "%.2f",
+                                         ImGuiSliderFlags_AlwaysClamp);
+  row_tooltip(f);
+  return changed;
+}
+
 void octree_section(ViewSettings& s, const PanelInfo& info, PanelActions& a) {
   if (!ImGui::CollapsingHeader("Octree", ImGuiTreeNodeFlags_DefaultOpen)) return;
   resolution_field(s, info, a);  // a decimal entry and slider (app/viewer/panel_file.cpp)
@@ -63,77 +105,48 @@ void octree_section(ViewSettings& s, const PanelInfo& info, PanelActions& a) {
   }
 }
 
-// The cloud's model: the report's (alpha per leaf) or the physical medium (docs/method.md,
+// The cloud's model: opacity per leaf (alpha) or the physical medium (docs/method.md,
 // section 7). Every control is live; coverage density rebuilds the octree with coverage.
 void medium_section(ViewSettings& s, PanelActions& a) {
   if (!ImGui::CollapsingHeader("Medium", ImGuiTreeNodeFlags_DefaultOpen)) return;
   Scene& sc = s.scene;
   int model = sc.model == CloudModel::Physical ? 1 : 0;
-  if (ImGui::Combo("model", &model, "report (alpha per leaf)\0physical (extinction)\0")) {
-    sc.model = model == 1 ? CloudModel::Physical : CloudModel::Report;
+  if (ImGui::Combo("model", &model, "opacity (alpha per leaf)\0physical (extinction)\0")) {
+    sc.model = model == 1 ? CloudModel::Physical : CloudModel::OpacityPerLeaf;
     if (needs_coverage(sc)) a.rebuild = true;
   }
   if (sc.model != CloudModel::Physical) return;
-  ImGui::SliderFloat("sigma_t", &sc.sigma_t, 1e-3f, 1e4f, "%.4g /unit",
-                     ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("extinction per world unit (the model's largest side is 1)");
+  row_slider("sigma_t", row(kSceneFields, "cloud.sigma_t"), sc.sigma_t, "%.4g /unit");
   ImGui::ColorEdit3("albedo", &sc.cloud_albedo.x, ImGuiColorEditFlags_Float);
-  ImGui::SliderFloat("g", &sc.g, -0.99f, 0.99f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Henyey-Greenstein anisotropy: > 0 forward, < 0 backward, 0 isotropic");
-  int bounces = int(sc.max_volume_bounces);
-  if (ImGui::SliderInt("volume bounces", &bounces, 1, 4096, "%d",
-                       ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp))
-    sc.max_volume_bounces = uint32_t(bounces < 1 ? 1 : bounces);
+  row_tooltip(row(kSceneFields, "cloud.albedo"));
+  row_slider("g", row(kSceneFields, "cloud.g"), sc.g, "%.3f");
+  row_slider("volume bounces", row(kSceneFields, "cloud.max_volume_bounces"),
+             sc.max_volume_bounces);
   int density = sc.density == Density::Coverage ? 1 : 0;
   if (ImGui::Combo("density", &density, "uniform\0coverage\0")) {
     sc.density = density == 1 ? Density::Coverage : Density::Uniform;
     if (needs_coverage(sc)) a.rebuild = true;
   }
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("coverage: sigma_t times each leaf's fraction inside the solid");
+  row_tooltip(row(kSceneFields, "cloud.density"));
 }
 
 void cloud_section(ViewSettings& s) {
   if (!ImGui::CollapsingHeader("Cloud", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  if (s.scene.model == CloudModel::Physical) {
-    ImGui::SliderFloat("threshold", &s.scene.threshold, 0.0f, 0.99f, "%.3f",
-                       ImGuiSliderFlags_AlwaysClamp);
-    if (ImGui::IsItemHovered())
-      ImGui::SetTooltip(
-          "a shadow ray stops once the light left falls under this: faster, slightly darker "
-          "(0 = off)");
-    return;
-  }
-  ImGui::SliderFloat("alpha", &s.scene.alpha, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip(
-        "opacity of one leaf: the share of light it stops (0 clear, 1 solid); higher gives a "
-        "denser cloud, darker inside");
-  ImGui::SliderFloat("threshold", &s.scene.threshold, 0.0f, 0.99f, "%.3f",
-                     ImGuiSliderFlags_AlwaysClamp);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip(
-        "a ray stops once the light left through the cloud falls under this: faster, but what "
-        "lies behind is dropped, so the cloud darkens (0 = off)");
+  if (s.scene.model != CloudModel::Physical)
+    row_slider("alpha", row(kSceneFields, "cloud.alpha"), s.scene.alpha, "%.3f");
+  row_slider("threshold", row(kSceneFields, "cloud.threshold"), s.scene.threshold, "%.3f");
+  if (s.scene.model == CloudModel::Physical) return;
   int est = s.scene.estimator == LightEstimator::LightCache ? 1 : 0;
   if (ImGui::Combo("lighting (L)", &est, "shadow rays\0light cache\0"))
     s.scene.estimator = est == 1 ? LightEstimator::LightCache : LightEstimator::ShadowRays;
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip(
-        "how leaves are lit: shadow rays trace the light from every hit; the light cache stores "
-        "one lighting value a leaf, made once; the same picture in expectation, the cache faster");
+  row_tooltip(row(kSceneFields, "cloud.estimator"));
 }
 
 void light_section(ViewSettings& s) {
   if (!ImGui::CollapsingHeader("Light")) return;
-  ImGui::DragFloat3("position", &s.scene.light_position.x, 0.01f, -20.0f, 20.0f, "%.2f",
-                    ImGuiSliderFlags_AlwaysClamp);
-  ImGui::DragFloat3("intensity", &s.scene.light_intensity.x, 0.05f, 0.0f, 10000.0f, "%.2f",
-                    ImGuiSliderFlags_AlwaysClamp);
-  ImGui::SliderFloat("radius", &s.scene.light_radius, 0.0f, 2.0f, "%.3f",
-                     ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+  row_drag3("position", row(kSceneFields, "light.position"), s.scene.light_position, 0.01f);
+  row_drag3("intensity", row(kSceneFields, "light.intensity"), s.scene.light_intensity, 0.05f);
+  row_slider("radius", row(kSceneFields, "light.radius"), s.scene.light_radius, "%.3f");
 }
 
 void render_section(ViewSettings& s, const PanelInfo& info) {
@@ -142,8 +155,7 @@ void render_section(ViewSettings& s, const PanelInfo& info) {
   if (ImGui::InputInt("target spp", &target, 16, 256))
     s.target_spp = uint32_t(target < 1 ? 1 : target);
   if (ImGui::Button(s.paused ? "Resume (Space)" : "Pause (Space)")) s.paused = !s.paused;
-  ImGui::SliderFloat("exposure", &s.exposure, 0.05f, 20.0f, "%.2f",
-                     ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+  row_slider("exposure", row(kJobFields, "exposure"), s.exposure, "%.2f");
   // What the image shows: the path-traced image or an AOV of the primary ray (colour map).
   const std::vector<Aov> views = viewable_aovs(s.scene);
   int at = 0;
@@ -196,8 +208,7 @@ void camera_section(ViewSettings& s, PanelActions& a) {
   if (ImGui::Button("Reset (R)")) a.reset_camera = true;
   ImGui::SameLine();
   if (ImGui::Button("Frame model (F)")) a.frame_model = true;
-  ImGui::SliderFloat("fov", &s.camera.fov_y_deg, 5.0f, 120.0f, "%.1f deg",
-                     ImGuiSliderFlags_AlwaysClamp);
+  row_slider("fov", row(kCameraFields, "camera.fov_y_deg"), s.camera.fov_y_deg, "%.1f deg");
   const Camera& c = s.camera;
   ImGui::TextColored(kGrey, "eye    %.3f %.3f %.3f", c.eye.x, c.eye.y, c.eye.z);
   ImGui::TextColored(kGrey, "target %.3f %.3f %.3f", c.target.x, c.target.y, c.target.z);

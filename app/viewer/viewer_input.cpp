@@ -75,7 +75,7 @@ void ViewerApp::handle_key(const KeyEvent& k) {
       settings_.aov = next_aov(settings_.scene, settings_.aov);
       break;
     case GLFW_KEY_L:
-      if (settings_.scene.model == CloudModel::Report)
+      if (settings_.scene.model == CloudModel::OpacityPerLeaf)
         settings_.scene.estimator = settings_.scene.estimator == LightEstimator::LightCache
                                         ? LightEstimator::ShadowRays
                                         : LightEstimator::LightCache;

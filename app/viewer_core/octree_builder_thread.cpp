@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "app/render_plan.h"
 #include "base/check.h"
 #include "octree/resolution_budget.h"
 
@@ -11,9 +12,10 @@ namespace oc {
 namespace {
 // The octree's share: --max-octree-mb, or what the total budget leaves after the mesh and its
 // normalised copy, whichever is smaller (at least 1 MiB, so the refusal names a resolution).
+// The same split of the budget as `octocloud render` (app/render_plan.h), less the image buffers
+// (the window's film is small beside the octrees a budget decides about).
 double octree_budget_mb(const BuildRequest& r, double memory_mb, const Mesh& mesh) {
-  const double used = double(mesh_budget_bytes(mesh));
-  return std::max(1.0, std::min(r.max_octree_mb, memory_mb - used / 1048576.0));
+  return std::max(1.0, octree_share_mb(r.max_octree_mb, memory_mb, mesh_budget_bytes(mesh), 0));
 }
 }  // namespace
 
@@ -119,8 +121,8 @@ BuildResult OctreeBuilderThread::execute(const BuildRequest& r, uint64_t id) {
       options.budget_note = "what --max-memory-mb leaves after the mesh";
     options.cancel = &cancel_;
     options.progress = [this](float f) { progress_ = f; };
-    auto tree =
-        std::make_shared<Octree>(session_.build(out.mesh, options, r.gpu_build, &out.build_note));
+    auto tree = std::make_shared<Octree>(
+        session_.build(out.mesh, options, BuildPlace{r.gpu_build, true, false}, &out.build_note));
     set_stage("building the wireframe");
     out.wire =
         std::make_shared<const WireframeBoxes>(make_wireframe_boxes(*tree, r.max_wire_boxes));

@@ -93,7 +93,7 @@ inline std::vector<Aov> viewable_aovs(const Scene& scene) {
   return v;
 }
 // The view after `current` in viewable_aovs (the V key), back to beauty after the last; a view
-// the scene cannot show (optical depth after a switch to the report model) goes to beauty.
+// the scene cannot show (optical depth after a switch to the opacity model) goes to beauty.
 inline Aov next_aov(const Scene& scene, Aov current) {
   const std::vector<Aov> v = viewable_aovs(scene);
   for (size_t i = 0; i < v.size(); ++i)

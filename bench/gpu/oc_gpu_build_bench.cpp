@@ -1,4 +1,4 @@
-// GPU octree build time (render/cuda/octree_build_cuda.h) against the CPU builder: per model,
+// GPU octree build time (octree/cuda/octree_build_cuda.h) against the CPU builder: per model,
 // resolution and fill, the device time by CUDA events (median and minimum of --repeats builds
 // after --warmup), the wall time of a rebuild as the viewer does it (the estimate skipped, the
 // result left on the device), the same with the CPU builder's estimate first, the CPU builder's
@@ -17,7 +17,7 @@
 #include "bench/bench_stats.h"
 #include "mesh/mesh.h"
 #include "octree/build.h"
-#include "render/cuda/octree_build_cuda.h"
+#include "octree/cuda/octree_build_cuda.h"
 
 namespace {
 

@@ -7,11 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "octree/cuda/cuda_exec.cuh"
 #include "render/backend_renderer.h"
-#include "render/cuda/cuda_check.h"
 #include "render/cuda/cuda_renderer.h"
-#include "render/cuda/device_buffer.h"
-#include "render/cuda/launch.cuh"
 #include "render/cuda/wavefront.cuh"
 
 namespace oc {
@@ -27,7 +25,8 @@ int block_size() {
   return 64;
 }
 
-// Megakernel (default) or the report's wavefront with stream compaction: OC_CUDA_DESIGN.
+// Megakernel (default) or a wavefront with stream compaction (docs/method.md, section 4):
+// OC_CUDA_DESIGN.
 bool wavefront_design() {
   const char* e = std::getenv("OC_CUDA_DESIGN");
   return e && std::string(e) == "wavefront";
@@ -45,19 +44,28 @@ class CudaEvent {
   cudaEvent_t e_{};
 };
 
-class CudaDevice {
+// Sets `device` current and makes the renderer's stream on it.
+cudaStream_t renderer_stream(int device) {
+  CUDA_CHECK(cudaSetDevice(device));
+  cudaStream_t s{};
+  CUDA_CHECK(cudaStreamCreate(&s));
+  return s;
+}
+
+// The renderer's Device (render/backend_renderer.h): the CUDA executor (octree/cuda/cuda_exec.cuh:
+// for_each, upload, download, synchronize over DeviceBuffer) with the renderer's verbs.
+class CudaDevice : public CudaExec {
  public:
   static constexpr Backend kBackend = Backend::Cuda;
   static constexpr bool kHostMemory = false;
-  template <class T>
-  using Buffer = DeviceBuffer<T>;
+  using CudaExec::download;
+  using CudaExec::upload;
 
-  explicit CudaDevice(int device) : block_(block_size()), wavefront_(wavefront_design()) {
+  explicit CudaDevice(int device)
+      : CudaExec(renderer_stream(device), block_size()), wavefront_(wavefront_design()) {
     cudaDeviceProp prop{};
     CUDA_CHECK(cudaGetDeviceProperties(&prop, device));
     name_ = prop.name;
-    CUDA_CHECK(cudaSetDevice(device));
-    CUDA_CHECK(cudaStreamCreate(&stream_));
   }
   CudaDevice(const CudaDevice&) = delete;
   CudaDevice& operator=(const CudaDevice&) = delete;
@@ -65,11 +73,6 @@ class CudaDevice {
 
   std::string name() const { return name_; }
 
-  // Asynchronous on the device's stream; launch errors name the kernel.
-  template <class Kernel>
-  void for_each(uint32_t n, const Kernel& k, const char* what) {
-    cuda_parallel_for(n, k, block_, stream_, what);
-  }
   // CUDA events around f's kernels, after which the stream is synchronised.
   template <class F>
   double timed(F&& f) {
@@ -81,7 +84,6 @@ class CudaDevice {
     CUDA_CHECK(cudaEventElapsedTime(&ms, start_.get(), stop_.get()));
     return double(ms) * 1e-3;
   }
-  void synchronize() { CUDA_CHECK(cudaStreamSynchronize(stream_)); }
 
   // The device's free and total memory (cudaMemGetInfo), bytes.
   bool memory(uint64_t& free_bytes, uint64_t& total_bytes) const {
@@ -102,21 +104,8 @@ class CudaDevice {
   }
 
   template <class T>
-  void upload(Buffer<T>& b, const std::vector<T>& host, const char* what) {
-    synchronize();  // no kernel still reads the old contents
-    b.upload(host.data(), host.size(), what);
-  }
-  template <class T>
-  void download(const Buffer<T>& b, std::vector<T>& host) {
-    host.resize(b.size());
-    copy_to_host(b, host.data(), host.size());
-  }
-  template <class T>
   void copy_to_host(const Buffer<T>& b, T* host, size_t count) {
-    if (count)
-      CUDA_CHECK(
-          cudaMemcpyAsync(host, b.get(), count * sizeof(T), cudaMemcpyDeviceToHost, stream_));
-    synchronize();
+    download(b, host, count);
   }
   // From device memory (another owner's array) into b, on the device.
   template <class T>
@@ -152,10 +141,8 @@ class CudaDevice {
   }
 
  private:
-  int block_;
   bool wavefront_;
   std::string name_;
-  cudaStream_t stream_{};
   CudaEvent start_, stop_;
   Wavefront wave_;
 };

@@ -1,5 +1,5 @@
-#include "render/cuda/device_buffer.h"
-#include "render/cuda/launch.cuh"
+#include "octree/cuda/device_buffer.h"
+#include "octree/cuda/launch.cuh"
 #include "render/cuda/trace_rays.h"
 
 namespace oc {

@@ -5,8 +5,8 @@
 
 #include <cuda_runtime.h>
 
-#include "render/cuda/device_buffer.h"
-#include "render/cuda/launch.cuh"
+#include "octree/cuda/device_buffer.h"
+#include "octree/cuda/launch.cuh"
 #include "render/integrator.h"
 #include "render/kernels.h"
 

@@ -269,7 +269,7 @@ interrupt_test() {  # interrupt_test SIGNAL COUNT
     check "$sig: the image is written" test -s "$out"
     check "$sig: stats say interrupted" grep -q '"interrupted": true' "$st"
     local spp
-    spp=$(grep -o '"spp": [0-9]*' "$st" | grep -o '[0-9]*$')
+    spp=$(grep -o '^  "spp": [0-9]*' "$st" | grep -o '[0-9]*$')
     check "$sig: stats carry the spp reached ($spp)" test "${spp:-0}" -gt 0 -a "${spp:-0}" -lt 10000000
     check "$sig: stderr says the spp" grep -q "interrupted at $spp of 10000000 spp" "$log"
   fi

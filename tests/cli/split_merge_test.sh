@@ -115,7 +115,7 @@ expect_refusal "a tile twice" "overlap" \
 expect_refusal "parts of different renders" "different renders: render\.scene\." \
   merge --out "$tmp/x.pfm" "$tmp"/cache-tile-{0,1}.pfm "$tmp"/physical-tile-{2,3,4}.pfm
 "$bin" render "${base[@]}" --res 0.03 --light-cache on --seed 12 --tile 1/5 --out "$tmp/seed12.pfm" 2>/dev/null >/dev/null
-expect_refusal "another seed" "render\.frame\.seed: 11 vs 12" \
+expect_refusal "another seed" "render\.scene\.seed: 11 vs 12" \
   merge --out "$tmp/x.pfm" "$tmp"/cache-tile-{0,2,3,4}.pfm "$tmp/seed12.pfm"
 "$bin" render "${base[@]}" --seed 11 --light-cache on --res 0.05 --tile 1/5 --out "$tmp/res.pfm" 2>/dev/null >/dev/null
 expect_refusal "another octree" "render\.octree" \

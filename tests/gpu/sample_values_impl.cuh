@@ -1,7 +1,7 @@
 // Compiled once per variant (tests/gpu/gpu_tests.cmake, sample_values_*.cu): OC_SAMPLE_VALUES_FN
 // names the entry point, the including file's compile options the code-generation settings.
-#include "render/cuda/device_buffer.h"
-#include "render/cuda/launch.cuh"
+#include "octree/cuda/device_buffer.h"
+#include "octree/cuda/launch.cuh"
 #include "tests/gpu/sample_values.h"
 
 namespace oc {

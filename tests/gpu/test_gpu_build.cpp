@@ -1,4 +1,4 @@
-// GPU octree build (render/cuda/octree_build_cuda.h) against the CPU builder (octree/build.cpp):
+// GPU octree build (octree/cuda/octree_build_cuda.h) against the CPU builder (octree/build.cpp):
 // header, nodes, leaf codes, bricks and coverage identical byte for byte over the bundled models
 // at several resolutions, both fills, with coverage, the full dragon, and the degenerate and
 // sliver triangles (tests/common/octree_equality.h). Run on the GPU machine
@@ -13,8 +13,8 @@
 #include "app/backend_octree.h"
 #include "app/render_job.h"
 #include "base/check.h"
+#include "octree/cuda/octree_build_cuda.h"
 #include "render/cuda/cuda_renderer.h"
-#include "render/cuda/octree_build_cuda.h"
 #include "tests/common/octree_equality.h"
 
 namespace oc {
@@ -120,8 +120,8 @@ TEST(GpuBuild, RendererOnTheDeviceOctreeEqualsTheUploadedOne) {
   const Octree cpu = build_octree(*mesh, job.build);
   OctreeBuildSession session;
   std::string note;
-  const Octree gpu = session.build(mesh, job.build, true, &note);
-  ASSERT_EQ(note, "built on the GPU");
+  const Octree gpu = session.build(mesh, job.build, BuildPlace{true, true, false}, &note);
+  ASSERT_EQ(note.rfind("built on the GPU", 0), 0u) << note;
   ASSERT_TRUE(gpu.device != nullptr);
   test::expect_identical(cpu, gpu, "session build");
   for (Aov aov : {Aov::Beauty, Aov::Count}) {

@@ -83,8 +83,8 @@ TEST(BuildPipeline, RefusesOverBudgetWithTheBuildersMessage) {
   EXPECT_FALSE(ref_msg.empty());
   EXPECT_EQ(ref_msg, got_msg);
   // Skipping the estimate, the pipeline's own accounting refuses a step.
-  CpuBuildExec ex;
-  PipelineMesh<CpuBuildExec> pm;
+  HostExec ex;
+  PipelineMesh<HostExec> pm;
   pm.upload(ex, bunny);
   try {
     build_octree_pipeline(ex, pm, bunny, o, false);

@@ -332,7 +332,7 @@ TEST(PhysicalMedium, TransmittanceIsResolutionIndependent) {
     f.aov = Aov::Transmittance;
     for (int model = 0; model < 2; ++model) {
       Scene s;
-      s.model = model ? CloudModel::Physical : CloudModel::Report;
+      s.model = model ? CloudModel::Physical : CloudModel::OpacityPerLeaf;
       s.sigma_t = 4.0f;
       s.alpha = 0.05f;
       renderer->set_frame(s, cam, f);

@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-#include "render/cuda/cuda_check.h"
+#include "octree/cuda/cuda_check.h"
 
 namespace oc {
 
