@@ -9,6 +9,9 @@
 #   5. the viewer's resolution-change latency (oc_res_change_bench): full dragon, shell and
 #      solid, the GPU octree build against the CPU builder
 #   6. the same on the 13.9 M-triangle dragon (scripts/make-big-dragon.py, made there)
+#   7. scripts/same-images.sh on both backends: the reference scenes rendered by this build and
+#      by a base build (BIN_DIR/base/octocloud.xz, `octocloud` of the commit before a change that
+#      must keep every image; scripts/device/stage.sh BUILD .device BASE_BINARY puts it there)
 #   here:  scripts/device/stage.sh build
 #   there: scripts/device/gpu-proof.sh [BIN_DIR, default .device] [STEPS, default 1234]
 set -uo pipefail
@@ -44,6 +47,17 @@ nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.sm,clocks.max.sm 
 case $steps in *1*)
   OUT="$logs/check" run_step gpu-check "${CHECK_LIMIT:-380}" scripts/device/gpu-check.sh "$bin"
   grep -E "^(PASS|FAIL|SKIP) " "$logs/gpu-check.log" | sed 's/^/    check: /' >"$logs/check-summary.txt"
+  ;;
+esac
+case $steps in *7*)
+  if [ -f "$bin/base/octocloud.xz" ]; then
+    python3 -c "import lzma,shutil,sys; shutil.copyfileobj(lzma.open(sys.argv[1]), open(sys.argv[2], 'wb'))" \
+      "$bin/base/octocloud.xz" "$bin/base/octocloud" && chmod +x "$bin/base/octocloud"
+    BACKENDS="cpu cuda" run_step same-images 120 scripts/same-images.sh "$PWD/$bin/base/octocloud" \
+      "$PWD/$bin/octocloud" "$logs/same-images"
+  else
+    summary+=("SKIP  same-images (no $bin/base/octocloud.xz)")
+  fi
   ;;
 esac
 case $steps in *2*)

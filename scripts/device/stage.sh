@@ -4,8 +4,10 @@
 # machine lacks (TBB, GLFW and X11). Then carry .device (and
 # assets/dragon_vrip.ply.gz for the dragon figures) with the device tool and run
 # scripts/device/gpu-check.sh there.
-#   scripts/device/stage.sh [BUILD_DIR [DEST]]   (DEST defaults to .device; another folder for
-#   a second build, e.g. a baseline timed in the same run, must be git-ignored too)
+#   scripts/device/stage.sh [BUILD_DIR [DEST [BASE_OCTOCLOUD]]]   (DEST defaults to .device;
+#   another folder for a second build, e.g. a baseline timed in the same run, must be git-ignored
+#   too). BASE_OCTOCLOUD: an older build's binary, compressed into DEST/base/octocloud.xz for
+#   scripts/same-images.sh there (gpu-proof.sh step 7).
 set -euo pipefail
 build=${1:-build}
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -30,4 +32,8 @@ for b in "$dest"/oc*; do
     esac
   done
 done
+if [ -n "${3:-}" ]; then
+  mkdir -p "$dest/base"
+  xz -9 -c "$3" >"$dest/base/octocloud.xz"
+fi
 ls -la "$dest" "$dest/lib"
