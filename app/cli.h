@@ -12,7 +12,7 @@ namespace oc {
 // Raw flag values; a flag that was not given leaves the scene file's (or the default) value.
 struct RenderFlags {
   std::string scene, model, fill, eye, target, up, size, backend, light_cache, aov, out, stats;
-  std::string medium, albedo, density;  // the physical medium's flags
+  std::string medium, albedo, density, emission;  // the physical medium's flags
   std::string tile, spp_range;  // render only: one part of a split render (app/render_part.h)
   std::string res;              // --res, read by parse_decimal (strtod), as the viewer does
   long long light_cache_samples = 0;

@@ -93,6 +93,7 @@ void add_render_flags(CLI::App& cmd, RenderFlags& f) {
   f.o_mvb = cmd.add_option("--max-volume-bounces", f.max_volume_bounces,
                            scene("cloud.max_volume_bounces"));
   cmd.add_option("--density", f.density, scene("cloud.density"));
+  cmd.add_option("--emission", f.emission, scene("cloud.emission"));
   f.o_exposure = cmd.add_option("--exposure", f.exposure, job("exposure"));
   cmd.add_option("--stats", f.stats, "write the run's figures and settings as JSON");
 }
@@ -185,6 +186,7 @@ RenderJob make_job(const RenderFlags& f, const std::string& default_scene) {
     job.scene.max_volume_bounces = uint32_t(f.max_volume_bounces);
   }
   if (!f.density.empty()) job.scene.density = parse_enum(kDensityNames, f.density, "--density");
+  if (!f.emission.empty()) job.scene.emission = parse_vec3("--emission", f.emission);
   if (f.o_exposure && f.o_exposure->count()) job.exposure = float(f.exposure);
   if (std::isnan(job.build.resolution)) throw Error("--res must be a positive number, got nan");
   job.out = f.out;

@@ -244,6 +244,8 @@ OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_s
     OpticalDepthVisitor v{chords, leaf_extinction(p), 0.0, tmax, tau_cutoff(s.threshold)};
     traverse(p.tree, st.ray, 0.0f, t_surface, v);
     const float tr = v.tau < v.tau_stop ? transmittance_of(v.tau) : 0.0f;
+    // Emission sigma_a E along the chord, all absorbed: E (1 - T) (docs/method.md, section 8).
+    if (max_component(s.emission) > 0.0f) st.radiance += st.beta * s.emission * (1.0f - tr);
     if (!(tr > 0.0f)) return true;
     st.beta *= tr;
     return false;
@@ -254,6 +256,9 @@ OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_s
   // A collision at x: it scatters with probability albedo = sigma_s / sigma_t, carried as a weight.
   const Vec3 x = st.ray.o + st.ray.d * float(v.t_hit);
   const Vec3 w = normalize(st.ray.d);
+  // Emission at the collision: it absorbs with probability 1 - albedo, and then gives E.
+  if (max_component(s.emission) > 0.0f)
+    st.radiance += st.beta * (Vec3(1.0f) - s.cloud_albedo) * s.emission;
   st.beta *= s.cloud_albedo;
   if (max_component(s.light_intensity) > 0.0f) {
     // In-scattered light: I p(w . wi) T / d^2 (the point light's radiant intensity over d^2).

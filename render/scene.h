@@ -78,6 +78,9 @@ struct Scene {
   float g = 0.0f;
   Density density = Density::Uniform;
   uint32_t max_volume_bounces = 1024;
+  // Radiance the physical medium emits where it absorbs (its emission per unit length is
+  // sigma_a * emission, sigma_a = sigma_t (1 - albedo)): a glowing cloud; 0, the default, none.
+  Vec3 emission{0.0f, 0.0f, 0.0f};
 };
 
 // Whether rendering the scene needs the octree's per-leaf coverage (BuildOptions::coverage).

@@ -75,6 +75,9 @@ constexpr Field<Scene> kSceneFields[] = {
   Field<Scene>("cloud.max_volume_bounces", &Scene::max_volume_bounces,
                "physical medium: scattering events per path")
       .in(1, kMaxVolumeBounces).ui(1.0f, 4096.0f, kFieldLogUi),
+  Field<Scene>("cloud.emission", &Scene::emission,
+               "physical medium: radiance it emits where it absorbs, a glowing cloud (0 = none)")
+      .in(0, kUnbounded).with_unit("radiance").ui(0.0f, 100.0f),
 };
 
 constexpr Field<Camera> kCameraFields[] = {

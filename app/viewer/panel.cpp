@@ -122,6 +122,9 @@ void medium_section(ViewSettings& s, PanelActions& a) {
   row_slider("g", row(kSceneFields, "cloud.g"), sc.g, "%.3f");
   row_slider("volume bounces", row(kSceneFields, "cloud.max_volume_bounces"),
              sc.max_volume_bounces);
+  ImGui::ColorEdit3("emission", &sc.emission.x,
+                    ImGuiColorEditFlags_Float | ImGuiColorEditFlags_HDR);
+  row_tooltip(row(kSceneFields, "cloud.emission"));
   int density = sc.density == Density::Coverage ? 1 : 0;
   if (ImGui::Combo("density", &density, "uniform\0coverage\0")) {
     sc.density = density == 1 ? Density::Coverage : Density::Uniform;

@@ -305,11 +305,14 @@ TEST(GpuRender, PhysicalAovsAgreeWithCpu) {
 
 TEST(GpuRender, PhysicalBeautyAgreesFarUnderTheNoise) {
   REQUIRE_GPU();
-  for (Density d : {Density::Uniform, Density::Coverage}) {
+  // Uniform and coverage density, and a glowing medium (cloud.emission) with coverage.
+  for (int variant = 0; variant < 3; ++variant) {
+    const Density d = variant == 0 ? Density::Uniform : Density::Coverage;
     const uint32_t spp = 32;
     std::vector<float> cpu, gpu, cpu_other_seed, g2;
     double dropped;
     RenderJob job = physical_job(Aov::Beauty, d);
+    if (variant == 2) job.scene.emission = Vec3(1.5f, 0.6f, 0.2f);
     render_both(job, spp, cpu, gpu, dropped);
     EXPECT_EQ(dropped, 0.0);
     job.frame.seed = 4242;
@@ -317,10 +320,12 @@ TEST(GpuRender, PhysicalBeautyAgreesFarUnderTheNoise) {
     const double diff = relative_mse(gpu, cpu);
     const double noise = relative_mse(cpu_other_seed, cpu);
     EXPECT_GT(noise, 0.0);
-    EXPECT_LT(diff, noise * 0.01) << "density " << int(d) << ": CPU-GPU relMSE " << diff
+    EXPECT_LT(diff, noise * 0.01) << "variant " << variant << ": CPU-GPU relMSE " << diff
                                   << ", noise " << noise;
-    std::printf("[ info     ] physical, density %d: CPU-GPU relMSE %.3g, seed-to-seed %.3g\n",
-                int(d), diff, noise);
+    std::printf(
+        "[ info     ] physical, variant %d (density %d%s): CPU-GPU relMSE %.3g, "
+        "seed-to-seed %.3g\n",
+        variant, int(d), variant == 2 ? ", emission" : "", diff, noise);
   }
 }
 

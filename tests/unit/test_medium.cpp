@@ -202,6 +202,60 @@ TEST(PhysicalMedium, WhiteFurnaceEverySampleIsOne) {
   }
 }
 
+// Emission (docs/method.md, section 8). A pure absorber glowing with E gives E (1 - T) on every
+// ray, T the exact transmittance of its chord (the optical-depth AOV); an "emissive furnace",
+// sky E around a medium of any albedo glowing with E, is E everywhere (emission and in-scattering
+// replace exactly what absorption and out-scattering take), in the mean of the paths.
+TEST(PhysicalMedium, EmissionGlowsWhereTheMediumAbsorbs) {
+  const Case& bunny = cases()[1];  // bunny r = 0.1 solid
+  const Octree& tree = bunny.tree;
+  const Vec3 glow(2.0f, 1.0f, 0.5f);
+  RandomRays maker{tree, std::mt19937_64(11)};
+  for (float sigma : {0.5f, 5.0f, 50.0f}) {
+    Scene s = bare_physical_scene(sigma, 0.0f, 0.0f, 0.0f);
+    s.emission = glow;
+    RenderParams p = params_for(tree, s);
+    double worst = 0.0;
+    int inside = 0;
+    for (int i = 0; i < 500; ++i) {
+      const Vec3d o = maker.unit() * 2.0;
+      const Ray ray{Vec3(o), Vec3(maker.root_point() - o)};
+      p.aov = Aov::Beauty;
+      const Vec3 got = trace_path(p, ray, uint32_t(i), 0);
+      p.aov = Aov::OpticalDepth;
+      const double t = std::exp(-double(render_aov(p, ray).x));
+      inside += t < 1.0;
+      for (int k = 0; k < 3; ++k)
+        worst = std::max(worst, std::fabs(double(got[k]) - double(glow[k]) * (1.0 - t)));
+    }
+    EXPECT_LE(worst, 1e-5) << "sigma " << sigma;
+    EXPECT_GT(inside, 50) << "the rays must cross the medium";
+  }
+  for (float albedo : {0.3f, 0.9f}) {
+    Scene s = bare_physical_scene(20.0f, albedo, 0.6f, 1.0f);  // sky 1
+    s.emission = Vec3(1.0f);
+    const RenderParams p = params_for(tree, s);
+    double sum = 0.0, sum2 = 0.0;
+    const int n = 6000;
+    for (int i = 0; i < n; ++i) {
+      const Vec3d o = maker.unit() * 2.0;
+      const Ray ray{Vec3(o), Vec3(maker.root_point() - o)};
+      const double v = trace_path(p, ray, uint32_t(i), 1).x;
+      sum += v;
+      sum2 += v * v;
+    }
+    const double mean = sum / n, sd = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+    std::printf("[emissive furnace] albedo %.1f: mean %.5f +- %.5f\n", albedo, mean, sd);
+    EXPECT_NEAR(mean, 1.0, 4.0 * sd + 1e-6) << "albedo " << albedo;
+  }
+  Scene off = bare_physical_scene(5.0f, 0.5f, 0.0f, 0.0f);  // no emission, no light, no sky
+  const RenderParams p = params_for(tree, off);
+  for (int i = 0; i < 200; ++i) {
+    const Vec3d o = maker.unit() * 2.0;
+    EXPECT_EQ(trace_path(p, Ray{Vec3(o), Vec3(maker.root_point() - o)}, uint32_t(i), 0).x, 0.0f);
+  }
+}
+
 // One leaf (the box case at r = 1, depth 0): a point light, albedo 0.5, one scattering event.
 TEST(PhysicalMedium, SingleScatteringInOneLeafMatchesQuadrature) {
   const Case& one = cases()[5];
