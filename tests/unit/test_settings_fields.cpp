@@ -36,7 +36,9 @@ void change(const Field<S>& f, S& s) {
           m.set(s, std::string(m.name(next)) == "?" ? 0u : next);
         } else if constexpr (std::is_same_v<M, uint32_t S::*> || std::is_same_v<M, int S::*>) {
           using T = std::remove_reference_t<decltype(s.*m)>;
-          s.*m = T(std::floor(other(double(s.*m))));
+          double x = std::floor(other(double(s.*m)));
+          if (std::is_unsigned_v<T> && x < 0.0) x = double(s.*m) + 1.0;  // an unbounded count
+          s.*m = T(x);
         } else {
           using T = std::remove_reference_t<decltype(s.*m)>;
           s.*m = T(other(double(s.*m)));
