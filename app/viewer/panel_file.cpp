@@ -28,7 +28,12 @@ void file_section(const FileInfo& info, FileActions& a) {
   if (ImGui::Button("Reload (F5)")) a.reload = true;
   if (!info.recent.empty() && ImGui::TreeNode("Recent models")) {
     for (const std::string& r : info.recent) {
-      const std::string label = std::filesystem::path(r).filename().string() + "##" + r;
+      // The name and its folder's, so that two bunny.obj can be told apart; the whole path in
+      // the tooltip.
+      const std::filesystem::path fp(r);
+      const std::string folder = fp.parent_path().filename().string();
+      const std::string label = fp.filename().string() +
+                                (folder.empty() ? std::string() : "  (" + folder + "/)") + "##" + r;
       if (ImGui::Selectable(label.c_str())) a.open_path = r;
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", r.c_str());
     }

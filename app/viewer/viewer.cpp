@@ -245,10 +245,9 @@ void ViewerApp::capture(const ScreenshotRequest& request, const PixelRect& r, in
   } catch (const std::exception& e) {
     screenshot_message_ = e.what();
     handoff_.toasts().error(e.what());
-    if (request.on_exit) {
-      std::cerr << "octocloud: " << e.what() << "\n";
-      exit_code_ = 1;
-    }
+    // On stderr too, as a failed scene save is (a screenshot key's failure is not only a toast).
+    std::cerr << "octocloud: screenshot: " << e.what() << "\n";
+    if (request.on_exit) exit_code_ = 1;
   }
 }
 
