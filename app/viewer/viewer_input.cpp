@@ -7,19 +7,16 @@
 
 namespace oc {
 
-namespace {
-constexpr double kOrbitRadiansPerUnit = 0.008;  // left drag: radians per window unit
-}  // namespace
-
 void ViewerApp::handle_input(const ViewportInput& in, bool& continuous) {
   // The hand-off's keys first (bookmarks, save scene, copy command, turntable, reload); a scene
   // saved or copied has the image's size, not the window's.
   for (const KeyEvent& key : in.keys)
     if (!handoff_.handle_key(key.key, key.mods, layout_.image.w, layout_.image.h)) handle_key(key);
   if (in.orbit_dx != 0.0 || in.orbit_dy != 0.0) {
-    // Drag right: the model turns right (the eye moves left); drag down: the eye rises.
-    settings_.camera = orbit(settings_.camera, -in.orbit_dx * kOrbitRadiansPerUnit,
-                             in.orbit_dy * kOrbitRadiansPerUnit);
+    // Drag right: the model turns right (the eye moves left); drag down: the eye rises. Half the
+    // image's width is 90 degrees (framebuffer pixels -> window units by fb_scale_).
+    const double rate = orbit_radians_per_unit(double(layout_.image.w) / fb_scale_);
+    settings_.camera = orbit(settings_.camera, -in.orbit_dx * rate, in.orbit_dy * rate);
     continuous = true;
   }
   if (in.pan_dx != 0.0 || in.pan_dy != 0.0) {

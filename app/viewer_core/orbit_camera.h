@@ -36,6 +36,12 @@ inline CameraBasis camera_basis(const Camera& c) {
   return b;
 }
 
+// The orbit's rate for a left drag: a drag across half the image's width turns the view by 90
+// degrees, whatever the window's size (radians per window unit; image_width in window units).
+inline double orbit_radians_per_unit(double image_width) {
+  return 3.14159265358979323846 / (image_width > 1.0 ? image_width : 1.0);
+}
+
 // Rotates the eye about the line through the target parallel to `up`: yaw (right-handed about up)
 // first, then pitch (positive raises the eye towards up). Distance to the target is kept.
 inline Camera orbit(const Camera& c, double yaw, double pitch) {

@@ -206,5 +206,13 @@ TEST(OrbitCamera, GlMatricesPutEachPixelsRayOnItsCentre) {
 }
 #endif
 
+// Half the image's width of drag is a quarter turn, at any size.
+TEST(OrbitCamera, HalfTheImageWidthIsNinetyDegrees) {
+  for (double w : {320.0, 640.0, 1920.0})
+    EXPECT_NEAR(0.5 * w * orbit_radians_per_unit(w), M_PI / 2.0, 1e-12) << w;
+  EXPECT_GT(orbit_radians_per_unit(0.0), 0.0);  // a minimised window: finite, not a division by 0
+  EXPECT_TRUE(std::isfinite(orbit_radians_per_unit(0.0)));
+}
+
 }  // namespace
 }  // namespace oc
