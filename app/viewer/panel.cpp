@@ -111,7 +111,7 @@ void medium_section(ViewSettings& s, PanelActions& a) {
   if (!ImGui::CollapsingHeader("Medium", ImGuiTreeNodeFlags_DefaultOpen)) return;
   Scene& sc = s.scene;
   int model = sc.model == CloudModel::Physical ? 1 : 0;
-  if (ImGui::Combo("model", &model, "opacity (alpha per leaf)\0physical (extinction)\0")) {
+  if (ImGui::Combo("model", &model, "opacity (alpha)\0physical (sigma_t)\0")) {
     sc.model = model == 1 ? CloudModel::Physical : CloudModel::OpacityPerLeaf;
     if (needs_coverage(sc)) a.rebuild = true;
   }

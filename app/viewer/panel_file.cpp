@@ -44,7 +44,7 @@ void file_section(const FileInfo& info, FileActions& a) {
     ImGui::SetTooltip(
         "a scene file of exactly what is shown: `octocloud render --scene FILE` renders the same "
         "image at the same spp and seed");
-  ImGui::SameLine();
+  // Its own line: beside Save scene the label was cut at the panel's default width.
   if (ImGui::Button("Copy command (Ctrl+C)")) a.copy_command = true;
   if (!info.last_scene.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, kGreyText);

@@ -69,7 +69,9 @@ grep -q "created the screenshot folder $shots" err.txt || fail "the created fold
 xdotool windowfocus --sync "$wid"
 xdotool mousemove --window "$wid" 420 200  # over the image, right of the panel
 n=0
-# P until the screenshot has the target spp; leaves $work/$1.{png,pfm,exr}.
+# P until the screenshot has the target spp with the final light cache (a name without the
+# cache's note: while a refined cache level is still to land, the film may be reset between the
+# PNG and its linear copy); leaves $work/$1.{png,pfm,exr}.
 shot() {
   local name=$1 f tries
   for tries in $(seq 1 40); do
@@ -82,8 +84,13 @@ shot() {
     done
     f=$(ls -t "$shots"/octocloud-*.png 2>/dev/null | head -1)
     if [ -z "$f" ]; then fail "P wrote no png"; return; fi
-    if [[ "$f" == *-2spp*.png ]]; then
-      sleep 0.3  # the .pfm and .exr follow the .png
+    if [[ "$f" == *-2spp.png ]]; then
+      # The .pfm and .exr follow the .png (within a few seconds on a loaded 2-core machine).
+      for _ in $(seq 1 50); do
+        [ -s "${f%.png}.pfm" ] && { [ $exr = no ] || [ -s "${f%.png}.exr" ]; } && break
+        sleep 0.1
+      done
+      sleep 0.1
       cp "$f" "$work/$name.png"
       cp "${f%.png}.pfm" "$work/$name.pfm" || fail "no .pfm beside $f"
       if [ $exr = yes ]; then
@@ -99,11 +106,11 @@ shot() {
 }
 shot start
 check $png size start.png 480 360
-grep -q "^$shots/octocloud-.*spp\.pfm$" out.txt || fail "the .pfm path is not printed on stdout"
+grep -q "^$shots/octocloud-.*spp.*\.pfm$" out.txt || fail "the .pfm path is not printed on stdout"
 if [ $exr = yes ]; then
   r=$(relmse start.exr start.pfm)
   [ "$r" = "0" ] || fail "the viewer's EXR does not read back equal to its PFM (relmse $r)"
-  grep -q "^$shots/octocloud-.*spp\.exr$" out.txt || fail "the .exr path is not printed on stdout"
+  grep -q "^$shots/octocloud-.*spp.*\.exr$" out.txt || fail "the .exr path is not printed on stdout"
 fi
 # Orbit away from the start view, then save the scene.
 xdotool mousemove --window "$wid" 380 200 mousedown 1

@@ -357,6 +357,18 @@ TEST(StatusLine, SamplesTimesAndWhatIsBuilt) {
   EXPECT_NE(status_line(info, s).find("(done)"), std::string::npos);
   s.paused = true;
   EXPECT_NE(status_line(info, s).find("(paused)"), std::string::npos);
+  // The time to the target: 52 spp left of a 640x480 image at 1.25 M samples/s = 12.8 s.
+  s.paused = false;
+  info.spp_done = 12;
+  info.image_width = info.render_width = 640;
+  info.image_height = info.render_height = 480;
+  EXPECT_NE(status_line(info, s).find("| about 13 s to 64 spp"), std::string::npos)
+      << status_line(info, s);
+  s.target_spp = 4096;  // 4084 spp: 1004 s
+  EXPECT_NE(status_line(info, s).find("| about 17 min to 4096 spp"), std::string::npos)
+      << status_line(info, s);
+  info.render_width = 320;  // moving: a smaller image, no estimate
+  EXPECT_EQ(status_line(info, s).find("about"), std::string::npos);
 }
 
 }  // namespace
