@@ -1,6 +1,7 @@
 // The one line over the image: samples per pixel done and targeted, frame and pass time, the
-// sample rate, the time to the target at that rate, and what is being built in the background (the octree build's stage and progress,
-// and whatever else a worker reports in PanelInfo::background_status). Pure text, no GL.
+// sample rate, the time to the target at that rate, and what is being built in the background (the
+// octree build's stage and progress, and whatever else a worker reports in
+// PanelInfo::background_status). Pure text, no GL.
 #pragma once
 
 #include <string>
