@@ -91,7 +91,7 @@ Octree OctreeBuildSession::build(const std::shared_ptr<const Mesh>& mesh, const 
 #endif
   if (note)
     *note =
-        place.gpu && on_gpu != place.gpu
+        place.gpu && !on_gpu  // asked for, but OC_OCTREE_BUILD (or the default) says the CPU
             ? (kGpuBuildByDefault ? "built on the CPU (OC_OCTREE_BUILD=cpu)"
                                   : "built on the CPU (OC_OCTREE_BUILD=gpu builds it on the GPU)")
             : "built on the CPU";

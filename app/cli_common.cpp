@@ -46,8 +46,12 @@ void apply_default_scene(RenderJob& job) {
 void add_render_flags(CLI::App& cmd, RenderFlags& f) {
   // The settings' help from their rows (app/job_fields.h, render/scene_fields.h), with the
   // default scene's values.
-  RenderJob d;
-  apply_default_scene(d);
+  // Parsed once, though render and view both add these flags.
+  static const RenderJob d = [] {
+    RenderJob job;
+    apply_default_scene(job);
+    return job;
+  }();
   const auto scene = [&](const char* key) { return flag_help(kSceneFields, d.scene, key); };
   const auto camera = [&](const char* key) { return flag_help(kCameraFields, d.camera, key); };
   const auto frame = [&](const char* key) { return flag_help(kFrameFields, d.frame, key); };
@@ -120,6 +124,23 @@ void fit_octree_budget(BuildOptions& options, double max_memory_mb, uint64_t use
   }
 }
 
+namespace {
+
+// A whole-number flag, as CLI11 read it (64-bit), within its field row's range before it is
+// narrowed; the message quotes the flag as typed.
+template <class S, size_t N>
+uint32_t count_flag(const Field<S> (&table)[N], const char* key, const char* flag, long long v,
+                    const CLI::Option* given) {
+  const Field<S>& row = field_row(table, key);
+  if (double(v) < row.lo || double(v) > row.hi)
+    throw Error(std::string(flag) + " must be between " + std::to_string((long long)row.lo) +
+                " and " + std::to_string((long long)row.hi) + ", got " +
+                (given->results().empty() ? std::to_string(v) : given->results().back()));
+  return uint32_t(v);
+}
+
+}  // namespace
+
 RenderJob make_job(const RenderFlags& f, const std::string& default_scene) {
   RenderJob job;
   if (!f.scene.empty())
@@ -144,22 +165,15 @@ RenderJob make_job(const RenderFlags& f, const std::string& default_scene) {
   }
   if (f.o_alpha && f.o_alpha->count()) job.scene.alpha = float(f.alpha);
   if (f.o_threshold && f.o_threshold->count()) job.scene.threshold = float(f.threshold);
-  if (f.o_spp && f.o_spp->count()) {
-    if (f.spp < 1 || f.spp > 100000000)
-      throw Error("--spp must be between 1 and 100000000, got " +
-                  (f.o_spp->results().empty() ? std::to_string(f.spp) : f.o_spp->results().back()));
-    job.spp = uint32_t(f.spp);
-  }
+  if (f.o_spp && f.o_spp->count()) job.spp = count_flag(kJobFields, "spp", "--spp", f.spp, f.o_spp);
   if (!f.size.empty()) parse_size(f.size, job.frame.width, job.frame.height);
   if (!f.eye.empty()) job.camera.eye = parse_vec3("--eye", f.eye);
   if (!f.target.empty()) job.camera.target = parse_vec3("--target", f.target);
   if (!f.up.empty()) job.camera.up = parse_vec3("--up", f.up);
   if (f.o_fov && f.o_fov->count()) job.camera.fov_y_deg = float(f.fov);
   if (f.no_jitter) job.frame.jitter = false;
-  if (f.o_seed && f.o_seed->count()) {
-    if (f.seed < 0 || f.seed > 0xffffffffll) throw Error("--seed must be in [0, 4294967295]");
-    job.frame.seed = uint32_t(f.seed);
-  }
+  if (f.o_seed && f.o_seed->count())
+    job.frame.seed = count_flag(kFrameFields, "seed", "--seed", f.seed, f.o_seed);
   if (!f.backend.empty()) job.backend = parse_backend(f.backend);
   if (!f.light_cache.empty()) {
     if (f.light_cache == "on")
@@ -169,22 +183,19 @@ RenderJob make_job(const RenderFlags& f, const std::string& default_scene) {
     else
       throw Error("--light-cache expects on or off, got '" + f.light_cache + "'");
   }
-  if (f.o_lcs && f.o_lcs->count()) {
-    if (f.light_cache_samples < 1 || f.light_cache_samples > 1048576)
-      throw Error("--light-cache-samples must be in [1, 1048576]");
-    job.scene.light_cache_samples = uint32_t(f.light_cache_samples);
-  }
+  if (f.o_lcs && f.o_lcs->count())
+    job.scene.light_cache_samples =
+        count_flag(kSceneFields, "cloud.light_cache_samples", "--light-cache-samples",
+                   f.light_cache_samples, f.o_lcs);
   if (!f.aov.empty()) job.frame.aov = parse_enum(kAovNames, f.aov, "--aov");
   if (!f.medium.empty()) job.scene.model = parse_enum(kCloudModelNames, f.medium, "--medium");
   if (f.o_sigma_t && f.o_sigma_t->count()) job.scene.sigma_t = float(f.sigma_t);
   if (!f.albedo.empty()) job.scene.cloud_albedo = parse_vec3("--albedo", f.albedo);
   if (f.o_g && f.o_g->count()) job.scene.g = float(f.g);
-  if (f.o_mvb && f.o_mvb->count()) {
-    if (f.max_volume_bounces < 1 || f.max_volume_bounces > kMaxVolumeBounces)
-      throw Error("--max-volume-bounces must be between 1 and " +
-                  std::to_string(kMaxVolumeBounces));
-    job.scene.max_volume_bounces = uint32_t(f.max_volume_bounces);
-  }
+  if (f.o_mvb && f.o_mvb->count())
+    job.scene.max_volume_bounces =
+        count_flag(kSceneFields, "cloud.max_volume_bounces", "--max-volume-bounces",
+                   f.max_volume_bounces, f.o_mvb);
   if (!f.density.empty()) job.scene.density = parse_enum(kDensityNames, f.density, "--density");
   if (!f.emission.empty()) job.scene.emission = parse_vec3("--emission", f.emission);
   if (f.o_exposure && f.o_exposure->count()) job.exposure = float(f.exposure);

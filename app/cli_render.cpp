@@ -211,7 +211,7 @@ int run_render(const RenderFlags& f) {
   const EstimatorChoice choice = choose_light_estimator(job, tree.header.leaf_count);
   job.scene.estimator = choice.estimator;
   const std::string& estimator_reason = choice.reason;
-  if (choice.reason != "as asked") std::cerr << "light: " << choice.reason << "\n";
+  if (choice.changed) std::cerr << "light: " << choice.reason << "\n";
   PlanFacts facts;
   facts.backend = renderer->backend();
   facts.leaves = tree.header.leaf_count;

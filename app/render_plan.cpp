@@ -28,7 +28,7 @@ EstimatorChoice choose_light_estimator(const RenderJob& job, uint64_t leaves) {
     std::ostringstream m;
     m << "shadow rays: the light cache (" << leaves << " leaves x " << job.scene.light_cache_samples
       << " samples) would cost more than this render's shadow rays (--light-cache on forces it)";
-    c = {LightEstimator::ShadowRays, m.str()};
+    c = {LightEstimator::ShadowRays, m.str(), true};
   }
   return c;
 }

@@ -30,7 +30,8 @@ double octree_share_mb(double max_octree_mb, double max_memory_mb, uint64_t mesh
 // expectation for less and are used unless keep_light_cache (--light-cache on) insists.
 struct EstimatorChoice {
   LightEstimator estimator;
-  std::string reason;  // "as asked", or why shadow rays are used instead
+  std::string reason;    // "as asked", or why shadow rays are used instead
+  bool changed = false;  // shadow rays instead of the cache asked for
 };
 EstimatorChoice choose_light_estimator(const RenderJob& job, uint64_t leaves);
 

@@ -137,9 +137,7 @@ std::string scene_keys_markdown(const RenderJob& defaults);
 template <class S, size_t N>
 std::string flag_help(const Field<S> (&table)[N], const S& defaults, const char* key,
                       int index = -1) {
-  const Field<S>* row = find_field(table, key, index);
-  if (!row) throw Error(std::string("no field row for ") + key);
-  const Field<S>& f = *row;
+  const Field<S>& f = field_row(table, key, index);
   const nlohmann::json d = field_json(f, defaults);
   std::string default_text;  // a Vec3 as the flag takes it: x,y,z
   for (const nlohmann::json& x : d.is_array() ? d : nlohmann::json::array({d}))

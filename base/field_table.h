@@ -246,12 +246,18 @@ constexpr bool covers_every_field(const Field<S> (&)[N], size_t not_settings = 0
   return field_count<S>() == N + not_settings;
 }
 
-// The row whose key (and element) is `key`, or null.
+// The row whose key (and element) is `key`, or null (field_row: or oc::Error).
 template <class S, size_t N>
 const Field<S>* find_field(const Field<S> (&table)[N], const std::string& key, int index = -1) {
   for (const Field<S>& f : table)
     if (key == f.key && f.index == index) return &f;
   return nullptr;
+}
+template <class S, size_t N>
+const Field<S>& field_row(const Field<S> (&table)[N], const char* key, int index = -1) {
+  const Field<S>* f = find_field(table, key, index);
+  if (!f) throw Error(std::string("no field row for ") + key);
+  return *f;
 }
 
 }  // namespace oc

@@ -12,8 +12,7 @@
 //   double timed(f);                          runs f, waits for its kernels, returns seconds
 //   void synchronize();                       waits for every kernel so far
 //   void upload(Buffer<T>&, const std::vector<T>&, what);
-//   void download(const Buffer<T>&, std::vector<T>&);
-//   void copy_to_host(const Buffer<T>&, T* host, count);
+//   void download(const Buffer<T>&, std::vector<T>&), download(const Buffer<T>&, T* host, count);
 //   void fill_zero(Buffer<T>&);
 //   void copy_within(Buffer<T>&, const T* same_memory, count, what);   device memory only
 //   bool custom_pass(params, film, first, spp);   true when it rendered the pass its own way
@@ -71,7 +70,7 @@ class BackendFilm : public Interface {
     } else {
       staging_.resize(bytes, "the tone-mapped image");
       tonemap_into(staging_.get(), tone);
-      dev_.copy_to_host(staging_, out.rgba, bytes);
+      dev_.download(staging_, out.rgba, bytes);
     }
   }
 

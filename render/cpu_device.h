@@ -32,10 +32,6 @@ class CpuDevice : public HostExec {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   template <class T>
-  void copy_to_host(const Buffer<T>& b, T* host, size_t count) {
-    download(b, host, count);
-  }
-  template <class T>
   void fill_zero(Buffer<T>& b) {
     std::fill(b.vector().begin(), b.vector().end(), T{});
   }

@@ -43,12 +43,6 @@ const ImVec4 kRed(1.0f, 0.45f, 0.4f, 1.0f), kGrey(0.7f, 0.7f, 0.7f, 1.0f),
 
 // Widgets whose range, scale and tooltip are the field's row (render/scene_fields.h,
 // app/job_fields.h): the panel and the scene file agree on what a value may be.
-template <class S, size_t N>
-const Field<S>& row(const Field<S> (&table)[N], const char* key) {
-  const Field<S>* f = find_field(table, key);
-  if (!f) throw Error(std::string("no field row for ") + key);
-  return *f;
-}
 template <class S>
 int slider_flags(const Field<S>& f) {
   return ImGuiSliderFlags_AlwaysClamp |
@@ -116,40 +110,41 @@ void medium_section(ViewSettings& s, PanelActions& a) {
     if (needs_coverage(sc)) a.rebuild = true;
   }
   if (sc.model != CloudModel::Physical) return;
-  row_slider("sigma_t", row(kSceneFields, "cloud.sigma_t"), sc.sigma_t, "%.4g /unit");
+  row_slider("sigma_t", field_row(kSceneFields, "cloud.sigma_t"), sc.sigma_t, "%.4g /unit");
   ImGui::ColorEdit3("albedo", &sc.cloud_albedo.x, ImGuiColorEditFlags_Float);
-  row_tooltip(row(kSceneFields, "cloud.albedo"));
-  row_slider("g", row(kSceneFields, "cloud.g"), sc.g, "%.3f");
-  row_slider("volume bounces", row(kSceneFields, "cloud.max_volume_bounces"),
+  row_tooltip(field_row(kSceneFields, "cloud.albedo"));
+  row_slider("g", field_row(kSceneFields, "cloud.g"), sc.g, "%.3f");
+  row_slider("volume bounces", field_row(kSceneFields, "cloud.max_volume_bounces"),
              sc.max_volume_bounces);
   ImGui::ColorEdit3("emission", &sc.emission.x,
                     ImGuiColorEditFlags_Float | ImGuiColorEditFlags_HDR);
-  row_tooltip(row(kSceneFields, "cloud.emission"));
+  row_tooltip(field_row(kSceneFields, "cloud.emission"));
   int density = sc.density == Density::Coverage ? 1 : 0;
   if (ImGui::Combo("density", &density, "uniform\0coverage\0")) {
     sc.density = density == 1 ? Density::Coverage : Density::Uniform;
     if (needs_coverage(sc)) a.rebuild = true;
   }
-  row_tooltip(row(kSceneFields, "cloud.density"));
+  row_tooltip(field_row(kSceneFields, "cloud.density"));
 }
 
 void cloud_section(ViewSettings& s) {
   if (!ImGui::CollapsingHeader("Cloud", ImGuiTreeNodeFlags_DefaultOpen)) return;
   if (s.scene.model != CloudModel::Physical)
-    row_slider("alpha", row(kSceneFields, "cloud.alpha"), s.scene.alpha, "%.3f");
-  row_slider("threshold", row(kSceneFields, "cloud.threshold"), s.scene.threshold, "%.3f");
+    row_slider("alpha", field_row(kSceneFields, "cloud.alpha"), s.scene.alpha, "%.3f");
+  row_slider("threshold", field_row(kSceneFields, "cloud.threshold"), s.scene.threshold, "%.3f");
   if (s.scene.model == CloudModel::Physical) return;
   int est = s.scene.estimator == LightEstimator::LightCache ? 1 : 0;
   if (ImGui::Combo("lighting (L)", &est, "shadow rays\0light cache\0"))
     s.scene.estimator = est == 1 ? LightEstimator::LightCache : LightEstimator::ShadowRays;
-  row_tooltip(row(kSceneFields, "cloud.estimator"));
+  row_tooltip(field_row(kSceneFields, "cloud.estimator"));
 }
 
 void light_section(ViewSettings& s) {
   if (!ImGui::CollapsingHeader("Light")) return;
-  row_drag3("position", row(kSceneFields, "light.position"), s.scene.light_position, 0.01f);
-  row_drag3("intensity", row(kSceneFields, "light.intensity"), s.scene.light_intensity, 0.05f);
-  row_slider("radius", row(kSceneFields, "light.radius"), s.scene.light_radius, "%.3f");
+  row_drag3("position", field_row(kSceneFields, "light.position"), s.scene.light_position, 0.01f);
+  row_drag3("intensity", field_row(kSceneFields, "light.intensity"), s.scene.light_intensity,
+            0.05f);
+  row_slider("radius", field_row(kSceneFields, "light.radius"), s.scene.light_radius, "%.3f");
 }
 
 void render_section(ViewSettings& s, const PanelInfo& info) {
@@ -158,7 +153,7 @@ void render_section(ViewSettings& s, const PanelInfo& info) {
   if (ImGui::InputInt("target spp", &target, 16, 256))
     s.target_spp = uint32_t(target < 1 ? 1 : target);
   if (ImGui::Button(s.paused ? "Resume (Space)" : "Pause (Space)")) s.paused = !s.paused;
-  row_slider("exposure", row(kJobFields, "exposure"), s.exposure, "%.2f");
+  row_slider("exposure", field_row(kJobFields, "exposure"), s.exposure, "%.2f");
   // What the image shows: the path-traced image or an AOV of the primary ray (colour map).
   const std::vector<Aov> views = viewable_aovs(s.scene);
   int at = 0;
@@ -211,7 +206,7 @@ void camera_section(ViewSettings& s, PanelActions& a) {
   if (ImGui::Button("Reset (R)")) a.reset_camera = true;
   ImGui::SameLine();
   if (ImGui::Button("Frame model (F)")) a.frame_model = true;
-  row_slider("fov", row(kCameraFields, "camera.fov_y_deg"), s.camera.fov_y_deg, "%.1f deg");
+  row_slider("fov", field_row(kCameraFields, "camera.fov_y_deg"), s.camera.fov_y_deg, "%.1f deg");
   const Camera& c = s.camera;
   ImGui::TextColored(kGrey, "eye    %.3f %.3f %.3f", c.eye.x, c.eye.y, c.eye.z);
   ImGui::TextColored(kGrey, "target %.3f %.3f %.3f", c.target.x, c.target.y, c.target.z);

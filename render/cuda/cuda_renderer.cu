@@ -103,10 +103,6 @@ class CudaDevice : public CudaExec {
                   std::to_string(f / 1048576) + " MiB free of " + std::to_string(t / 1048576));
   }
 
-  template <class T>
-  void copy_to_host(const Buffer<T>& b, T* host, size_t count) {
-    download(b, host, count);
-  }
   // From device memory (another owner's array) into b, on the device.
   template <class T>
   void copy_within(Buffer<T>& b, const T* device, size_t count, const char* what) {

@@ -42,6 +42,18 @@ common=(--backend cpu --size 480x360 --spp 2)
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 check() { "$@" || fail "$*"; }
+# Waits (up to 30 s) for the window of the viewer started as process $1 and focuses it: sets
+# $wid (the caller's, when it declared it local); a missing window fails, stops the viewer and
+# returns 1.
+viewer_window() {
+  wid=$(timeout 30 xdotool search --sync --onlyvisible --name '^octocloud' | head -1)
+  if [ -z "$wid" ]; then
+    fail "no viewer window"
+    kill "$1"
+    return 1
+  fi
+  xdotool windowfocus --sync "$wid"
+}
 
 frames_part() {
   xvfb "$bin" view "${common[@]}" --frames 4 --screenshot "$work/view.png" > out.txt 2> err.txt
@@ -124,13 +136,7 @@ interactive_inner() {
   "$bin" view "${common[@]}" --screenshot-dir "$shots" > out.txt 2> err.txt &
   local pid=$!
   local wid
-  wid=$(timeout 30 xdotool search --sync --onlyvisible --name '^octocloud' | head -1)
-  if [ -z "$wid" ]; then
-    fail "no viewer window"
-    kill "$pid"
-    return
-  fi
-  xdotool windowfocus --sync "$wid"
+  viewer_window "$pid" || return
   xdotool mousemove --window "$wid" 420 200  # over the image, right of the panel
   local n=0
   # Presses P and waits for the new screenshot; repeats until it has the target spp (the image
@@ -234,13 +240,7 @@ start_viewer() {
   mkdir -p "$shots"
   "$bin" view --backend cpu --size 480x360 --screenshot-dir "$shots" "$@" > out.txt 2> err.txt &
   pid=$!
-  wid=$(timeout 30 xdotool search --sync --onlyvisible --name '^octocloud' | head -1)
-  if [ -z "$wid" ]; then
-    fail "no viewer window"
-    kill "$pid"
-    return 1
-  fi
-  xdotool windowfocus --sync "$wid"
+  viewer_window "$pid" || return 1
   n=0
 }
 # Presses the keys $2 (P or shift+p) and waits until a screenshot with $3 spp lands, rendered with
@@ -463,13 +463,7 @@ turntable_inner() {
   "$bin" view "${common[@]}" --screenshot-dir "$shots" > out.txt 2> err.txt &
   local pid=$!
   local wid
-  wid=$(timeout 30 xdotool search --sync --onlyvisible --name '^octocloud' | head -1)
-  if [ -z "$wid" ]; then
-    fail "no viewer window"
-    kill "$pid"
-    return
-  fi
-  xdotool windowfocus --sync "$wid"
+  viewer_window "$pid" || return
   xdotool mousemove --window "$wid" 420 200
   local n=0
   # P, then the new screenshot (whatever its spp) as $work/$1.png.
@@ -506,13 +500,7 @@ escape_inner() {
   "$bin" view --backend cpu --size 640x480 --spp 2 > out.txt 2> err.txt &
   local pid=$!
   local wid
-  wid=$(timeout 30 xdotool search --sync --onlyvisible --name '^octocloud' | head -1)
-  if [ -z "$wid" ]; then
-    fail "no viewer window"
-    kill "$pid"
-    return
-  fi
-  xdotool windowfocus --sync "$wid"
+  viewer_window "$pid" || return
   sleep 2
   xdotool mousemove --window "$wid" 80 315 click 1
   sleep 0.8
