@@ -14,12 +14,12 @@ namespace oc {
 
 namespace {
 
-// Where the octree is built with the CUDA renderer. The GPU build has not yet run on a GPU (no
-// device machine could be had in the sessions since it was written): until its GPU tests pass
-// there, the CPU builder (the reference) stays the default and OC_OCTREE_BUILD=gpu asks for the
-// GPU build; OC_OCTREE_BUILD=cpu is the CPU builder explicitly. Once proven, the default flips
-// here (kGpuBuildByDefault) and nowhere else.
-constexpr bool kGpuBuildByDefault = false;
+// Where the octree is built with the CUDA renderer: on the GPU by default since its proof on an
+// H100 (2026-12-22: the GpuBuild suite, the build benchmark's octrees identical to the CPU
+// builder's on the dragon at every resolution, compute-sanitizer memcheck and racecheck clean;
+// BENCHMARKS.md). OC_OCTREE_BUILD=cpu asks for the CPU builder (the reference), and
+// OC_OCTREE_BUILD=gpu for the GPU build explicitly. The default is set here and nowhere else.
+constexpr bool kGpuBuildByDefault = true;
 
 bool cpu_build_asked() {
   const char* v = std::getenv("OC_OCTREE_BUILD");

@@ -1,10 +1,10 @@
 // The octree a renderer draws, built where the renderer is: on the GPU (the pipeline of
 // octree/build_pipeline.h, octree/cuda/octree_build_cuda.h) and left in device memory when the
-// renderer is the CUDA backend and the GPU build is asked for (opt-in with OC_OCTREE_BUILD=gpu
-// until the GPU build has passed its GPU tests on a GPU: backend_octree.cpp,
-// kGpuBuildByDefault), on the CPU (octree/build.cpp, the reference) otherwise or when the GPU
-// build fails (the note says why). One routine (OctreeBuildSession::build) and one result type
-// (an Octree, its device arrays attached as Octree::device) for the CLI and the viewer. Host only.
+// renderer is the CUDA backend (the default since its GPU proof; OC_OCTREE_BUILD=cpu asks for the
+// CPU builder: backend_octree.cpp, kGpuBuildByDefault), on the CPU (octree/build.cpp, the
+// reference) otherwise or when the GPU build fails (the note says why). One routine
+// (OctreeBuildSession::build) and one result type (an Octree, its device arrays attached as
+// Octree::device) for the CLI and the viewer. Host only.
 #pragma once
 
 #include <cstddef>

@@ -21,9 +21,8 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
   // clang-format off
   app.footer(
       "Environment (experiments and tests; the defaults are the measured best):\n"
-      "  OC_OCTREE_BUILD=gpu|cpu   with --backend cuda, build the octree on the GPU (opt-in until\n"
-      "                            the GPU build has run its tests on a GPU) or with the CPU\n"
-      "                            builder (the reference, the default)\n"
+      "  OC_OCTREE_BUILD=gpu|cpu   with --backend cuda, build the octree on the GPU (the default)\n"
+      "                            or with the CPU builder (the reference)\n"
       "  OC_CUDA_BLOCK=N           CUDA threads per block (a multiple of 32, 32..1024; default 64)\n"
       "  OC_CUDA_DESIGN=wavefront  a wavefront design with stream compaction instead of\n"
       "                            the megakernel\n"

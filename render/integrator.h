@@ -192,8 +192,10 @@ OC_HD OC_INLINE float fresnel_dielectric(float cos_i, float eta, float& cos_t) {
 // Cosine-weighted direction around normal n.
 OC_HD OC_INLINE Vec3 sample_cosine(Vec3 n, Rng& rng) {
   const float u1 = rng.uniform(), u2 = rng.uniform();
-  const float r = sqrtf(u1), phi = 2.0f * kPi * u2;
-  const float lx = r * cosf(phi), ly = r * sinf(phi), lz = sqrtf(fmaxf(0.0f, 1.0f - u1));
+  const float r = sqrtf(u1);
+  float sin_phi, cos_phi;
+  sincos_turns(u2, sin_phi, cos_phi);  // azimuth 2 pi u2
+  const float lx = r * cos_phi, ly = r * sin_phi, lz = sqrtf(fmaxf(0.0f, 1.0f - u1));
   const Vec3 a = fabsf(n.x) > 0.9f ? Vec3(0.0f, 1.0f, 0.0f) : Vec3(1.0f, 0.0f, 0.0f);
   const Vec3 t = normalize(cross(a, n));
   const Vec3 b = cross(n, t);

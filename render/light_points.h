@@ -11,6 +11,7 @@
 
 #include <cstdint>
 
+#include "base/exact_math.h"
 #include "base/hostdev.h"
 #include "base/vec3.h"
 
@@ -47,8 +48,9 @@ OC_HD OC_INLINE float unit_from_bits(uint32_t bits) {
 OC_HD OC_INLINE Vec3 sphere_point(const Vec3& centre, float radius, float u1, float u2) {
   const float z = 1.0f - 2.0f * u1;
   const float rxy = sqrtf(fmaxf(0.0f, 1.0f - z * z));
-  const float phi = 6.28318530717958647692f * u2;  // 2 pi (exactly 2 * kPi in float)
-  return centre + Vec3(rxy * cosf(phi), rxy * sinf(phi), z) * radius;
+  float sin_phi, cos_phi;
+  sincos_turns(u2, sin_phi, cos_phi);  // azimuth 2 pi u2, the same bits on both backends
+  return centre + Vec3(rxy * cos_phi, rxy * sin_phi, z) * radius;
 }
 
 // Point k of the sequence shifted by (shift1, shift2): uniform on the sphere for uniform shifts.

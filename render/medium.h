@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "base/exact_math.h"
 #include "base/hostdev.h"
 #include "base/ray.h"
 #include "base/rng.h"
@@ -45,11 +46,12 @@ OC_HD OC_INLINE float sample_hg_cos(float g, float u) {
 // A direction around the unit vector w with cosine cos_theta to it and a uniform azimuth.
 OC_HD OC_INLINE Vec3 direction_around(const Vec3& w, float cos_theta, float u_phi) {
   const float sin_theta = sqrtf(fmaxf(0.0f, 1.0f - cos_theta * cos_theta));
-  const float phi = 6.28318530717958648f * u_phi;
+  float sin_phi, cos_phi;
+  sincos_turns(u_phi, sin_phi, cos_phi);  // azimuth 2 pi u_phi, the same bits on both backends
   const Vec3 a = fabsf(w.x) > 0.9f ? Vec3(0.0f, 1.0f, 0.0f) : Vec3(1.0f, 0.0f, 0.0f);
   const Vec3 t = normalize(cross(a, w));
   const Vec3 b = cross(w, t);
-  return t * (sin_theta * cosf(phi)) + b * (sin_theta * sinf(phi)) + w * cos_theta;
+  return t * (sin_theta * cos_phi) + b * (sin_theta * sin_phi) + w * cos_theta;
 }
 
 // A scattered direction for light travelling along the unit vector w.

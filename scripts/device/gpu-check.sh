@@ -31,7 +31,7 @@ step gpu-tests "$bin/oc_gpu_tests"
 # The GPU octree build's time on the full dragon (figures, not pass/fail; needs
 # assets/dragon_vrip.ply.gz carried).
 if [ -x "$bin/oc_gpu_build_bench" ] && [ -f assets/dragon_vrip.ply.gz ]; then
-  step gpu-build-bench "$bin/oc_gpu_build_bench" --model assets/dragon_vrip.ply.gz --res 0.005,0.002,0.001
+  step gpu-build-bench "$bin/oc_gpu_build_bench" --model assets/dragon_vrip.ply.gz --res 0.005,0.002,0.0014
   step gpu-build-bench-coverage "$bin/oc_gpu_build_bench" --model assets/dragon_vrip.ply.gz --res 0.005,0.002 --coverage --repeats 10
 fi
 san=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null || true)

@@ -99,8 +99,15 @@ case $steps in *6*)
     --fill shell --res 0.005,0.004,0.0035 --repeats 1
   ;;
 esac
-tar -czf "$out/proof.tar.gz" -C "$out" proof
+# What comes back: the device tool returns a handful of files of limited size, so every text log
+# goes into one file (proof-logs.txt, each headed by its name) and the tarball holds the text
+# files only (images stay there).
+find "$logs" -type f \( -name '*.log' -o -name '*.txt' -o -name '*.json' -o -name '*.csv' \) | sort |
+  while read -r f; do printf '\n##### %s\n' "${f#"$out"/}"; cat "$f"; done >"$out/proof-logs.txt"
+(cd "$out" && find proof -type f \( -name '*.log' -o -name '*.txt' -o -name '*.json' -o -name '*.csv' \) -print0 |
+  tar -czf proof.tar.gz --null -T -)
 echo
 echo "=== summary ($(head -n 1 "$logs/gpu.txt"))"
 printf '%s\n' "${summary[@]}"
 cat "$logs/check-summary.txt" 2>/dev/null
+rm -rf "$logs"  # its text is in proof-logs.txt and proof.tar.gz
