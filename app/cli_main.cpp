@@ -24,6 +24,7 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
       "  OC_OCTREE_BUILD=gpu|cpu   with --backend cuda, build the octree on the GPU (the default)\n"
       "                            or with the CPU builder (the reference)\n"
       "  OC_CUDA_BLOCK=N           CUDA threads per block (a multiple of 32, 32..1024; default 64)\n"
+      "  OC_CUDA_PIXELS=rows       CUDA render kernels take pixels in rows instead of 8x4 tiles\n"
       "  OC_CUDA_DESIGN=wavefront  a wavefront design with stream compaction instead of\n"
       "                            the megakernel\n"
       "  OCTOCLOUD_ASSETS=DIR      where the bundled models and scenes are\n"

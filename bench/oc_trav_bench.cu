@@ -25,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -35,6 +36,7 @@
 #include "octree/traversal.h"
 #include "octree/traversal_revelles.h"
 #include "render/camera.h"
+#include "render/pixel_tiles.h"
 
 using namespace oc;
 using nlohmann::json;
@@ -55,25 +57,44 @@ struct CountOnly {
   }
 };
 
-enum OursVariant { kBricks = 0, kRevelles = 1, kBricksInlineSetup = 2 };
+// kBricks: the renderers' traversal (clipped to the header's leaf box); kBricksRootClip: the same
+// clipped to the root cube, as before issue 19.
+enum OursVariant { kBricks = 0, kRevelles = 1, kBricksInlineSetup = 2, kBricksRootClip = 3 };
 
-template <int Variant>
+// The pixel of launch index i: row-major (a warp is a 32 x 1 strip), or in the renderer's 8 x 4
+// tiles (render/pixel_tiles.h). False: the tiled launch's padding.
+OC_HD OC_INLINE bool pixel_of(uint32_t i, uint32_t w, uint32_t h, bool tiled, uint32_t& x,
+                              uint32_t& y) {
+  if (tiled) return tile_pixel(i, w, h, x, y);
+  x = i % w;
+  y = i / w;
+  return true;
+}
+uint32_t launch_size(uint32_t w, uint32_t h, bool tiled) {
+  return tiled ? uint32_t(tiled_launch_size(w, h)) : w * h;
+}
+
+template <int Variant, bool Tiled = false>
 struct OursKernel {
   OctreeView tree;
   CameraFrame cam;
   Out out;
   static constexpr int variant = Variant;
-  OC_HD void operator()(uint32_t pixel) const {
-    const int w = cam.width;
-    const Ray ray = camera_ray(cam, int(pixel % uint32_t(w)), int(pixel / uint32_t(w)), 0.5f, 0.5f);
+  OC_HD void operator()(uint32_t i) const {
+    uint32_t x, y;
+    if (!pixel_of(i, uint32_t(cam.width), uint32_t(cam.height), Tiled, x, y)) return;
+    const Ray ray = camera_ray(cam, int(x), int(y), 0.5f, 0.5f);
     CountOnly v;
     TraversalResult r;
     if (Variant == kBricks)
       r = traverse(tree, ray, 0.0f, oc_inf(), v);
     else if (Variant == kBricksInlineSetup)
       r = traverse<Ray, CountOnly, false>(tree, ray, 0.0f, oc_inf(), v);
+    else if (Variant == kBricksRootClip)
+      r = traverse<Ray, CountOnly, true, false>(tree, ray, 0.0f, oc_inf(), v);
     else
       r = traverse_revelles(tree, ray, 0.0f, oc_inf(), v);
+    const uint32_t pixel = y * uint32_t(cam.width) + x;
     out.count[pixel] = v.n;
     out.steps[pixel] = r.steps;
   }
@@ -131,7 +152,7 @@ OC_HD uint32_t nano_dda_count(AccT& acc, const nanovdb::CoordBBox& bbox, NanoRay
   return n;
 }
 
-template <int Variant>
+template <int Variant, bool Tiled = false>
 struct NanoKernel {
   const nanovdb::FloatGrid* grid;
   nanovdb::CoordBBox bbox;
@@ -139,9 +160,11 @@ struct NanoKernel {
   Vec3d root_min;
   double inv_res;
   Out out;
-  OC_HD void operator()(uint32_t pixel) const {
-    const int w = cam.width;
-    const Ray ray = camera_ray(cam, int(pixel % uint32_t(w)), int(pixel / uint32_t(w)), 0.5f, 0.5f);
+  OC_HD void operator()(uint32_t i) const {
+    uint32_t x, y;
+    if (!pixel_of(i, uint32_t(cam.width), uint32_t(cam.height), Tiled, x, y)) return;
+    const uint32_t pixel = y * uint32_t(cam.width) + x;
+    const Ray ray = camera_ray(cam, int(x), int(y), 0.5f, 0.5f);
     auto acc = grid->getAccessor();
     uint32_t steps = 0;
     const NanoRay nr = nano_ray(ray, root_min, inv_res);
@@ -253,6 +276,19 @@ int main(int argc, char** argv) {
                {"bytes_nanovdb", nano_bytes}};
 
     auto camera_for = [&](int w, int h) { return make_camera_frame(job.camera, w, h); };
+    {  // The traversal's clip (issue 19's first check) against the exact box of the leaf cells.
+      const CellBox &b = hd.leaf_box, e = tree.leaf_cells_box();
+      const double n_cells = double(1u << hd.depth);
+      auto volume = [&](const CellBox& c) {
+        return 100.0 * double(c.hi[0] - c.lo[0]) * double(c.hi[1] - c.lo[1]) *
+               double(c.hi[2] - c.lo[2]) / (n_cells * n_cells * n_cells);
+      };
+      std::printf(
+          "leaf box (the clip): [%u, %u) x [%u, %u) x [%u, %u) of %u cells, %.1f%% of the root's "
+          "volume; the leaves' exact box %.1f%%\n",
+          b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2], 1u << hd.depth, volume(b),
+          volume(e));
+    }
     const double inv_res = 1.0 / hd.resolution;
 
     // ---- CPU --------------------------------------------------------------------------------
@@ -268,7 +304,7 @@ int main(int argc, char** argv) {
             limit = std::make_unique<tbb::global_control>(
                 tbb::global_control::max_allowed_parallelism, 1);
           std::vector<Result> rs;
-          for (int who = 0; who < 4; ++who) {
+          for (int who = 0; who < 5; ++who) {
             Result res;
             res.count.resize(n);
             res.steps.resize(n);
@@ -282,8 +318,10 @@ int main(int argc, char** argv) {
                 cpu_for(n, OursKernel<kRevelles>{tree.view(), cam, out});
               else if (who == 2)
                 cpu_for(n, NanoKernel<kHdda>{host_grid, bbox, cam, hd.root_min, inv_res, out});
-              else
+              else if (who == 3)
                 cpu_for(n, NanoKernel<kDda>{host_grid, bbox, cam, hd.root_min, inv_res, out});
+              else
+                cpu_for(n, OursKernel<kBricksRootClip>{tree.view(), cam, out});
               const double s =
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
               if (rep > 0) secs.push_back(s);  // the first is a warm-up
@@ -292,7 +330,8 @@ int main(int argc, char** argv) {
             res.who = who == 0   ? "ours (bricks)"
                       : who == 1 ? "ours before (Revelles)"
                       : who == 2 ? "NanoVDB HDDA"
-                                 : "NanoVDB DDA";
+                      : who == 3 ? "NanoVDB DDA"
+                                 : "ours, root-cube clip";
             rs.push_back(std::move(res));
           }
           const char* label = threads == 1 ? "1 thread" : "all threads";
@@ -338,27 +377,58 @@ int main(int argc, char** argv) {
       cudaEvent_t e0, e1;
       CUDA_CHECK(cudaEventCreate(&e0));
       CUDA_CHECK(cudaEventCreate(&e1));
+      // Each contender: its name and its launch (row-major pixels, or 8 x 4 tiles a warp).
+      const uint32_t n_tiled = launch_size(uint32_t(spec.w), uint32_t(spec.h), true);
+      const NanoKernel<kHdda> hdda{dev_grid, bbox, cam, hd.root_min, inv_res, out};
+      const NanoKernel<kDda> dda{dev_grid, bbox, cam, hd.root_min, inv_res, out};
+      const NanoKernel<kHdda, true> hdda_t{dev_grid, bbox, cam, hd.root_min, inv_res, out};
+      const NanoKernel<kDda, true> dda_t{dev_grid, bbox, cam, hd.root_min, inv_res, out};
+      struct Contender {
+        const char* who;
+        std::function<void(int)> launch;
+      };
+      const std::vector<Contender> contenders = {
+          {"ours (bricks)",  // the renderers' traversal: the leaf-box clip
+           [&](int b) {
+             cuda_parallel_for(n, OursKernel<kBricks>{dview, cam, out}, b, nullptr, "ours");
+           }},
+          {"ours before (Revelles)",
+           [&](int b) {
+             cuda_parallel_for(n, OursKernel<kRevelles>{dview_all, cam, out}, b, nullptr,
+                               "revelles");
+           }},
+          {"NanoVDB HDDA", [&](int b) { cuda_parallel_for(n, hdda, b, nullptr, "hdda"); }},
+          {"NanoVDB DDA", [&](int b) { cuda_parallel_for(n, dda, b, nullptr, "dda"); }},
+          {"ours, set-up inlined",
+           [&](int b) {
+             cuda_parallel_for(n, OursKernel<kBricksInlineSetup>{dview, cam, out}, b, nullptr,
+                               "ours inline");
+           }},
+          {"ours, root-cube clip",  // as before issue 19
+           [&](int b) {
+             cuda_parallel_for(n, OursKernel<kBricksRootClip>{dview, cam, out}, b, nullptr,
+                               "ours root clip");
+           }},
+          {"ours, 8x4 tiles",  // what the renderers' kernels do now
+           [&](int b) {
+             cuda_parallel_for(n_tiled, OursKernel<kBricks, true>{dview, cam, out}, b, nullptr,
+                               "ours tiles");
+           }},
+          {"ours, root clip + tiles",
+           [&](int b) {
+             cuda_parallel_for(n_tiled, OursKernel<kBricksRootClip, true>{dview, cam, out}, b,
+                               nullptr, "ours root clip tiles");
+           }},
+          {"NanoVDB HDDA, 8x4 tiles",
+           [&](int b) { cuda_parallel_for(n_tiled, hdda_t, b, nullptr, "hdda tiles"); }},
+          {"NanoVDB DDA, 8x4 tiles",
+           [&](int b) { cuda_parallel_for(n_tiled, dda_t, b, nullptr, "dda tiles"); }},
+      };
       std::vector<Result> rs;
-      for (int who = 0; who < 5; ++who) {
+      for (const Contender& c : contenders) {
         Result best;
         for (int block : {64, 128, 256}) {
-          auto launch = [&]() {
-            if (who == 0)
-              cuda_parallel_for(n, OursKernel<kBricks>{dview, cam, out}, block, nullptr, "ours");
-            else if (who == 1)
-              cuda_parallel_for(n, OursKernel<kRevelles>{dview_all, cam, out}, block, nullptr,
-                                "revelles");
-            else if (who == 4)
-              cuda_parallel_for(n, OursKernel<kBricksInlineSetup>{dview, cam, out}, block, nullptr,
-                                "ours inline");
-            else if (who == 2)
-              cuda_parallel_for(n,
-                                NanoKernel<kHdda>{dev_grid, bbox, cam, hd.root_min, inv_res, out},
-                                block, nullptr, "hdda");
-            else
-              cuda_parallel_for(n, NanoKernel<kDda>{dev_grid, bbox, cam, hd.root_min, inv_res, out},
-                                block, nullptr, "dda");
-          };
+          auto launch = [&]() { c.launch(block); };
           for (int i = 0; i < 3; ++i) launch();
           CUDA_CHECK(cudaDeviceSynchronize());
           std::vector<double> secs;
@@ -382,11 +452,7 @@ int main(int argc, char** argv) {
         best.steps.resize(n);
         CUDA_CHECK(cudaMemcpy(best.count.data(), d_count.get(), n * 4, cudaMemcpyDeviceToHost));
         CUDA_CHECK(cudaMemcpy(best.steps.data(), d_steps.get(), n * 4, cudaMemcpyDeviceToHost));
-        best.who = who == 0   ? "ours (bricks)"
-                   : who == 1 ? "ours before (Revelles)"
-                   : who == 2 ? "NanoVDB HDDA"
-                   : who == 3 ? "NanoVDB DDA"
-                              : "ours, set-up inlined";
+        best.who = c.who;
         rs.push_back(std::move(best));
       }
       // The CPU reference of ours at this size, for the bit-identity check.
@@ -411,7 +477,19 @@ int main(int argc, char** argv) {
           "  ours / NanoVDB HDDA: %.2fx; ours GPU counts equal to ours CPU: %s (steps too: %s)\n",
           rs[2].seconds / rs[0].seconds, differ(cpu_count, rs[0].count) == 0 ? "yes" : "NO",
           differ(cpu_steps, rs[0].steps) == 0 ? "yes" : "NO");
+      std::printf(
+          "  gains, same run: leaf-box clip %.2fx, 8x4 tiles %.2fx, both %.2fx (ours, against the "
+          "root clip in rows); tiles %.2fx (HDDA); best ours / best HDDA %.2fx\n",
+          rs[5].seconds / rs[0].seconds, rs[0].seconds / rs[6].seconds,
+          rs[5].seconds / rs[6].seconds, rs[2].seconds / rs[8].seconds,
+          std::min(rs[2].seconds, rs[8].seconds) /
+              std::min(
+                  {rs[0].seconds, rs[4].seconds, rs[5].seconds, rs[6].seconds, rs[7].seconds}));
       jg["ratio_vs_hdda"] = rs[2].seconds / rs[0].seconds;
+      jg["gain_leaf_box_clip"] = rs[5].seconds / rs[0].seconds;
+      jg["gain_tiles"] = rs[0].seconds / rs[6].seconds;
+      jg["gain_clip_and_tiles"] = rs[5].seconds / rs[6].seconds;
+      jg["gain_tiles_hdda"] = rs[2].seconds / rs[8].seconds;
       jg["gpu_equals_cpu"] = differ(cpu_count, rs[0].count) == 0;
       jg["device"] = prop.name;
       jv["gpu"] = jg;

@@ -94,6 +94,24 @@ void Octree::leaf_box(uint32_t leaf, Vec3d& lo, Vec3d& hi) const {
   hi = Vec3d(lo.x + r, lo.y + r, lo.z + r);
 }
 
+CellBox Octree::leaf_cells_box() const {
+  CellBox b;
+  if (leaf_codes.empty()) return b;
+  for (int k = 0; k < 3; ++k) {
+    b.lo[k] = UINT32_MAX;
+    b.hi[k] = 0;
+  }
+  for (uint64_t code : leaf_codes) {
+    uint32_t c[3];
+    morton_decode(code, c[0], c[1], c[2]);
+    for (int k = 0; k < 3; ++k) {
+      b.lo[k] = std::min(b.lo[k], c[k]);
+      b.hi[k] = std::max(b.hi[k], c[k] + 1);
+    }
+  }
+  return b;
+}
+
 LeafGrid leaf_grid(const OctreeHeader& h) {
   return LeafGrid{h.root_min, h.resolution, 1u << h.depth};
 }
@@ -115,6 +133,22 @@ MeshFrame mesh_frame(const Mesh& mesh) {
   f.center = (lo + hi) * 0.5;
   f.scale = 1.0 / extent;
   return f;
+}
+
+CellBox leaf_clip_box(const MeshFrame& f, const OctreeHeader& h) {
+  const double inv = 1.0 / h.resolution;
+  const Vec3d l = (((f.lo - f.center) * f.scale) - h.root_min) * inv;
+  const Vec3d u = (((f.hi - f.center) * f.scale) - h.root_min) * inv;
+  const double cells = double(1u << h.depth);
+  CellBox b;
+  for (int a = 0; a < 3; ++a) {
+    // The voxeliser's own rule (octree/voxelize_triangle.h, cell_range): the closed cells that
+    // touch [l, u] are ceil(l) - 1 .. floor(u).
+    const double lo = std::ceil(l[a]) - 1.0, hi = std::floor(u[a]) + 1.0;  // [lo, hi) cells
+    b.lo[a] = uint32_t(std::min(std::max(lo, 0.0), cells));
+    b.hi[a] = uint32_t(std::min(std::max(hi, 0.0), cells));
+  }
+  return b;
 }
 
 NormalizedMesh normalize_mesh(const Mesh& mesh) {
@@ -245,6 +279,7 @@ Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
   tree.scale = nm.scale;
   tree.header = octree_header_for(opt);
   OctreeHeader& h = tree.header;
+  h.leaf_box = leaf_clip_box(mesh_frame(mesh), h);
   const uint32_t cells = 1u << depth;
 
   // Vertices in cell units relative to the root's minimum corner (cell i spans [i, i + 1]).

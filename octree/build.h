@@ -50,6 +50,15 @@ struct MeshFrame {
 };
 MeshFrame mesh_frame(const Mesh& mesh);
 
+// The header's leaf box (OctreeHeader::leaf_box, the traversal's clip) for a mesh of frame f in
+// the octree of header h: the closed cells that touch the mesh's box, by the rule the voxeliser
+// applies to each triangle's box (so it holds every shell cell, and the solid fill's interior,
+// which lies inside the shell), clamped to the root. The mesh's box is computed by the same
+// operations as the vertices in cell units, so it is exact, and the clip is the leaves' own box
+// or one cell wider where an extreme vertex lies on a cell plane. Both builders call it with the
+// same frame and header, so their octrees stay identical.
+CellBox leaf_clip_box(const MeshFrame& f, const OctreeHeader& h);
+
 struct OctreeEstimate {
   uint32_t depth = 0;
   double root_size = 1.0;

@@ -288,6 +288,7 @@ PipelineOctree<Exec> build_octree_pipeline(Exec& ex, const PipelineMesh<Exec>& m
   out.file_center = mesh.frame.center;
   out.scale = mesh.frame.scale;
   OctreeHeader& h = out.header;
+  h.leaf_box = leaf_clip_box(mesh.frame, h);
   const uint32_t depth = h.depth, cells = 1u << depth;
   const uint32_t tri_count = mesh.triangle_count;
 

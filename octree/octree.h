@@ -47,6 +47,12 @@ enum class Fill { Shell, Solid };
 constexpr EnumName<Fill> kFillNames[] = {{Fill::Shell, "shell"}, {Fill::Solid, "solid"}};
 
 // Plain-old-data description shared by host and device.
+// A box of leaf cells, [lo, hi) per axis (leaf units from the root's minimum corner).
+struct CellBox {
+  uint32_t lo[3] = {0, 0, 0};
+  uint32_t hi[3] = {0, 0, 0};
+};
+
 struct OctreeHeader {
   Vec3d root_min{};         // world units
   double root_size = 1.0;   // world units, = resolution * 2^depth
@@ -54,6 +60,10 @@ struct OctreeHeader {
   uint32_t depth = 0;
   uint32_t node_count = 0;
   uint32_t leaf_count = 0;
+  // Every leaf lies in these cells (the builders' leaf_clip_box: the cells the mesh's box
+  // touches, by the voxeliser's rule). The traversal clips rays to it instead of the root cube
+  // (octree/traversal.h). All zero: no box, the root.
+  CellBox leaf_box{};
 };
 
 // What the traversal reads: the header plus a pointer to the node array, which lives in host
@@ -112,6 +122,8 @@ struct Octree {
   }
   // World-space box of leaf i.
   void leaf_box(uint32_t leaf, Vec3d& lo, Vec3d& hi) const;
+  // The box of all leaf cells (an empty box, lo = hi = 0, when there are none).
+  CellBox leaf_cells_box() const;
 };
 
 // Fills tree.bricks and tree.brick_base from tree.leaf_codes and tree.header (build_octree calls

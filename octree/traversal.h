@@ -210,7 +210,13 @@ struct RaySetup {
   bool hit;          // false: nothing to visit
 };
 
-template <class RayType>
+// ClipToLeafBox: the ray is clipped to the header's leaf box (the cells that can hold leaves)
+// instead of the root cube, so it starts at the first cell that can hold a leaf and ends after
+// the last (issue 19: 17.9 -> 13.2 loop steps a primary ray of the bunny). The entry point is
+// computed in double from the box face as from the root's, so the bound E (above) holds as it is
+// (tests/unit/test_traversal_exact.cpp runs the oracle's rays with both clips). Without a box
+// (all zero, or not inside the root) the root cube.
+template <class RayType, bool ClipToLeafBox = true>
 OC_HD OC_INLINE RaySetup setup_ray(const OctreeHeader& h, const RayType& ray, float tmin,
                                    float tmax) {
   RaySetup su{};
@@ -225,6 +231,16 @@ OC_HD OC_INLINE RaySetup setup_ray(const OctreeHeader& h, const RayType& ray, fl
   const double n_cells = double(1u << depth);
   const double r = h.resolution;
   const double inv_r = 1.0 / r;
+  // The clip box, cells [box_lo, box_hi) per axis.
+  const CellBox& lb = h.leaf_box;
+  bool use_box = ClipToLeafBox;
+  for (int k = 0; k < 3; ++k)
+    use_box = use_box && lb.lo[k] < lb.hi[k] && double(lb.hi[k]) <= n_cells;
+  double box_lo[3], box_hi[3];
+  for (int k = 0; k < 3; ++k) {
+    box_lo[k] = use_box ? double(lb.lo[k]) : 0.0;
+    box_hi[k] = use_box ? double(lb.hi[k]) : n_cells;
+  }
 
   // ---- set-up in double ---------------------------------------------------------------------
   double o[3], ol[3], dl[3];
@@ -259,7 +275,7 @@ OC_HD OC_INLINE RaySetup setup_ray(const OctreeHeader& h, const RayType& ray, fl
     if (!(parallel >> k & 1u)) continue;
     const bool down = dn[k] < 0.0;  // a drifting (tiny, not zero) component below the plane
     const double c = exact_cell(o[k], h.root_min[k], r, ol[k], down, -1.0, n_cells);
-    if (c < 0.0 || c >= n_cells) return su;
+    if (c < box_lo[k] || c >= box_hi[k]) return su;
     su.cell[k] = uint32_t(c);
   }
   // Root interval, local t.
@@ -268,7 +284,8 @@ OC_HD OC_INLINE RaySetup setup_ray(const OctreeHeader& h, const RayType& ray, fl
     inv_dn[k] = 0.0;
     if (parallel >> k & 1u) continue;
     inv_dn[k] = 1.0 / dn[k];
-    double ta = dmul_rn(-ol[k], inv_dn[k]), tb = dmul_rn(dsub_rn(n_cells, ol[k]), inv_dn[k]);
+    double ta = dmul_rn(dsub_rn(box_lo[k], ol[k]), inv_dn[k]);
+    double tb = dmul_rn(dsub_rn(box_hi[k], ol[k]), inv_dn[k]);
     if (ta > tb) {
       const double s = ta;
       ta = tb;
@@ -289,14 +306,15 @@ OC_HD OC_INLINE RaySetup setup_ray(const OctreeHeader& h, const RayType& ray, fl
     su.step[k] = dn[k] > 0.0 ? 1 : -1;
     const bool down = dn[k] < 0.0;
     double c, ok_;
+    const double c_lo = box_lo[k], c_hi = box_hi[k] - 1.0;
     if (t_start == 0.0) {  // the origin itself: its cell exactly
       ok_ = ol[k];
-      c = exact_cell(o[k], h.root_min[k], r, ol[k], down, 0.0, n_cells - 1.0);
-    } else {  // the start point (root entry or tmin), in double
+      c = exact_cell(o[k], h.root_min[k], r, ol[k], down, c_lo, c_hi);
+    } else {  // the start point (root or box entry, or tmin), in double
       ok_ = dadd_rn(ol[k], dmul_rn(dn[k], t_start));
       c = floor(ok_);
       if (down && c == ok_) c -= 1.0;
-      c = c < 0.0 ? 0.0 : (c > n_cells - 1.0 ? n_cells - 1.0 : c);
+      c = c < c_lo ? c_lo : (c > c_hi ? c_hi : c);
     }
     su.cell[k] = uint32_t(c);
     su.of[k] = float(ok_);
@@ -310,13 +328,13 @@ OC_HD OC_INLINE RaySetup setup_ray(const OctreeHeader& h, const RayType& ray, fl
   return su;
 }
 
-template <class RayType>
+template <class RayType, bool ClipToLeafBox = true>
 #if defined(__CUDACC__)
 __noinline__
 #endif
     OC_HD RaySetup
     setup_ray_outlined(const OctreeHeader& h, const RayType& ray, float tmin, float tmax) {
-  return setup_ray(h, ray, tmin, tmax);
+  return setup_ray<RayType, ClipToLeafBox>(h, ray, tmin, tmax);
 }
 
 // Visits, front to back, every leaf whose open segment overlaps [tmin, tmax) (world t), as
@@ -325,14 +343,16 @@ __noinline__
 // host-callable; no recursion; the stack (node indices) lives in registers / local memory.
 // OutlineSetup: the set-up as a call (the default: fewer registers in kernels that inline several
 // traversals, the path tracer's) or inlined (measured for the primary-ray benchmark).
-template <class RayType, class Visitor, bool OutlineSetup = true>
+// ClipToLeafBox: the ray clipped to the header's leaf box (setup_ray) or, false, to the root cube
+// (for the benchmark's before-and-after and the exactness tests).
+template <class RayType, class Visitor, bool OutlineSetup = true, bool ClipToLeafBox = true>
 OC_HD inline TraversalResult traverse(const OctreeView& tree, const RayType& ray, float tmin,
                                       float tmax, Visitor& visit) {
   TraversalResult res{true, 0};
   const OctreeHeader& h = tree.header;
   const uint32_t depth = h.depth;
-  const RaySetup su =
-      OutlineSetup ? setup_ray_outlined(h, ray, tmin, tmax) : setup_ray(h, ray, tmin, tmax);
+  const RaySetup su = OutlineSetup ? setup_ray_outlined<RayType, ClipToLeafBox>(h, ray, tmin, tmax)
+                                   : setup_ray<RayType, ClipToLeafBox>(h, ray, tmin, tmax);
   if (!su.hit) return res;
   uint32_t cell[3] = {su.cell[0], su.cell[1], su.cell[2]};
   const float of[3] = {su.of[0], su.of[1], su.of[2]};

@@ -9,6 +9,7 @@
 //   template <class T> using Buffer = ...;    owning storage: resize(count, what), get(), size(), swap()
 //   std::string name() const;
 //   void for_each(n, kernel, what);           kernel(i) for i < n (may run asynchronously)
+//   void for_each_pixel(w, h, kernel, what);  kernel(pixel) for pixel < w * h, in the device's order
 //   double timed(f);                          runs f, waits for its kernels, returns seconds
 //   void synchronize();                       waits for every kernel so far
 //   void upload(Buffer<T>&, const std::vector<T>&, what);
@@ -232,7 +233,7 @@ class BackendRenderer final : public Renderer {
     stats_.last_pass_seconds = dev_.timed([&] {
       if (!dev_.custom_pass(p, film, first, spp))
         with_render_pass_kernel(p, film, first, spp, [&](const auto& kernel) {
-          dev_.for_each(pixels(), kernel, "render pass");
+          dev_.for_each_pixel(film.width, film.height, kernel, "render pass");
         });
     });
     film_.add_samples(spp);

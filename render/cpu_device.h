@@ -38,6 +38,11 @@ class CpuDevice : public HostExec {
   // Host memory: within --max-memory-mb, checked by the caller.
   bool memory(uint64_t&, uint64_t&) const { return false; }
   void check_room(uint64_t, const char*) const {}
+  // Pixels in rows (one thread walks a range; no warps to keep together).
+  template <class K>
+  void for_each_pixel(uint32_t w, uint32_t h, const K& k, const char* what) {
+    for_each(w * h, k, what);
+  }
   // The CPU renders every pass with RenderPassKernel.
   bool custom_pass(const RenderParams&, const FilmView&, uint32_t, uint32_t) { return false; }
 };

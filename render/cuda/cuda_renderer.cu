@@ -11,6 +11,7 @@
 #include "render/backend_renderer.h"
 #include "render/cuda/cuda_renderer.h"
 #include "render/cuda/wavefront.cuh"
+#include "render/pixel_tiles.h"
 
 namespace oc {
 
@@ -30,6 +31,12 @@ int block_size() {
 bool wavefront_design() {
   const char* e = std::getenv("OC_CUDA_DESIGN");
   return e && std::string(e) == "wavefront";
+}
+
+// OC_CUDA_PIXELS=rows: the render kernels take pixels in rows (the order before 8 x 4 tiles).
+bool row_pixel_order() {
+  const char* e = std::getenv("OC_CUDA_PIXELS");
+  return e && std::string(e) == "rows";
 }
 
 class CudaEvent {
@@ -85,6 +92,16 @@ class CudaDevice : public CudaExec {
     return double(ms) * 1e-3;
   }
 
+  // Pixels in 8 x 4 tiles a warp (render/pixel_tiles.h); OC_CUDA_PIXELS=rows keeps row order
+  // (for comparison: BENCHMARKS.md).
+  template <class K>
+  void for_each_pixel(uint32_t w, uint32_t h, const K& k, const char* what) {
+    if (rows_)
+      for_each(w * h, k, what);
+    else
+      for_each(uint32_t(tiled_launch_size(w, h)), TiledPixels<K>{k, w, h}, what);
+  }
+
   // The device's free and total memory (cudaMemGetInfo), bytes.
   bool memory(uint64_t& free_bytes, uint64_t& total_bytes) const {
     size_t f = 0, t = 0;
@@ -117,27 +134,21 @@ class CudaDevice : public CudaExec {
     if (b.size()) CUDA_CHECK(cudaMemsetAsync(b.get(), 0, b.size() * sizeof(T), stream_));
   }
 
-  // The wavefront design variant (OC_CUDA_DESIGN=wavefront) renders beauty passes its own way.
-  // The megakernel runs one sample per pixel per launch: with several samples looped inside one
-  // thread, about 1 sample in 120 of a shadow-ray render differs from the same sample in a fresh
-  // thread (tests/gpu: GpuRender.LoopedSamplesEqualFreshThreads, which compares every sample over
-  // five code-generation variants; BENCHMARKS.md, "Consistency"). The CPU shows no such effect,
-  // also with every local initialised to a pattern; until its cause is found, samples start in
-  // fresh threads, which agree with the CPU and cost nothing measurable next to a pass.
+  // The wavefront design variant (OC_CUDA_DESIGN=wavefront) renders beauty passes its own way;
+  // the megakernel loops a pass's samples inside each thread (the common path of
+  // backend_renderer.h). Sessions 6-11 launched one sample per pixel per launch instead, after
+  // looped samples were measured to differ from fresh threads in 1 sample of 120; on the H100
+  // (2026-12-22) GpuRender.LoopedSamplesEqualFreshThreads finds 0 differences in all six
+  // code-generation variants, so that fork is gone.
   bool custom_pass(const RenderParams& p, const FilmView& film, uint32_t first, uint32_t spp) {
-    if (wavefront_ && p.aov == Aov::Beauty) {
-      wave_.render(p, film, first, spp, block_, stream_);
-      return true;
-    }
-    const uint32_t pixels = film.width * film.height;
-    for (uint32_t s = 0; s < spp; ++s)
-      with_render_pass_kernel(p, film, first + s, 1,
-                              [&](const auto& kernel) { for_each(pixels, kernel, "render pass"); });
+    if (!wavefront_ || p.aov != Aov::Beauty) return false;
+    wave_.render(p, film, first, spp, block_, stream_);
     return true;
   }
 
  private:
   bool wavefront_;
+  bool rows_ = row_pixel_order();
   std::string name_;
   CudaEvent start_, stop_;
   Wavefront wave_;

@@ -12,6 +12,9 @@
 #   7. scripts/same-images.sh on both backends: the reference scenes rendered by this build and
 #      by a base build (BIN_DIR/base/octocloud.xz, `octocloud` of the commit before a change that
 #      must keep every image; scripts/device/stage.sh BUILD .device BASE_BINARY puts it there)
+#   8. oc_trav_bench: the traversal against NanoVDB on the three views (issue 19's figures)
+#   9. the bunny and the bundled cloud at 1920x1080 with the CLI: samples a second, this build
+#      against itself with row-order pixels and against the base build of step 7
 #   here:  scripts/device/stage.sh build
 #   there: scripts/device/gpu-proof.sh [BIN_DIR, default .device] [STEPS, default 1234]
 set -uo pipefail
@@ -53,7 +56,7 @@ case $steps in *7*)
   if [ -f "$bin/base/octocloud.xz" ]; then
     python3 -c "import lzma,shutil,sys; shutil.copyfileobj(lzma.open(sys.argv[1]), open(sys.argv[2], 'wb'))" \
       "$bin/base/octocloud.xz" "$bin/base/octocloud" && chmod +x "$bin/base/octocloud"
-    BACKENDS="cpu cuda" run_step same-images 120 scripts/same-images.sh "$PWD/$bin/base/octocloud" \
+    BACKENDS="cpu cuda" IMAGE_DIFF="$PWD/$bin/oc_image_diff" run_step same-images 120 scripts/same-images.sh "$PWD/$bin/base/octocloud" \
       "$PWD/$bin/octocloud" "$logs/same-images"
   else
     summary+=("SKIP  same-images (no $bin/base/octocloud.xz)")
@@ -97,6 +100,29 @@ case $steps in *6*)
   run_step make-big-dragon 120 python3 scripts/make-big-dragon.py "$big"
   [ -f "$big" ] && run_step res-change-big-gpu 150 "$bin/oc_res_change_bench" --backend cuda --model "$big" \
     --fill shell --res 0.005,0.004,0.0035 --repeats 1
+  ;;
+esac
+case $steps in *8*)
+  run_step trav-bench 150 "$bin/oc_trav_bench" --json "$logs/trav.json"
+  ;;
+esac
+case $steps in *9*)
+  # The bunny (the report's scene, shadow rays) and the bundled cloud at 1920x1080, 64 spp: this
+  # build (8x4 pixel tiles), this build with OC_CUDA_PIXELS=rows, and the base build of step 7
+  # where there is one, one after the other on the same card.
+  for scene in bunny bunny-cloud; do
+    run_step "$scene-1080p" 120 "$bin/octocloud" render --backend cuda --scene "assets/scenes/$scene.json" \
+      --size 1920x1080 --spp 64 --out "$logs/$scene-1080p.png" --stats "$logs/$scene-1080p.json"
+    OC_CUDA_PIXELS=rows run_step "$scene-1080p-rows" 120 "$bin/octocloud" render --backend cuda \
+      --scene "assets/scenes/$scene.json" --size 1920x1080 --spp 64 --out "$logs/$scene-1080p-rows.png" \
+      --stats "$logs/$scene-1080p-rows.json"
+    [ -x "$bin/base/octocloud" ] && run_step "$scene-1080p-base" 120 "$bin/base/octocloud" render \
+      --backend cuda --scene "assets/scenes/$scene.json" --size 1920x1080 --spp 64 \
+      --out "$logs/$scene-1080p-base.png" --stats "$logs/$scene-1080p-base.json"
+  done
+  for f in "$logs"/*-1080p*.json; do
+    python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(f\"{sys.argv[1].rsplit('/',1)[-1]}: {d['samples_per_second']/1e6:.2f} M samples/s, {d['render_seconds']:.3f} s for {d['spp']} spp\")" "$f"
+  done | tee "$logs/throughput.txt"
   ;;
 esac
 # What comes back: the device tool returns a handful of files of limited size, so every text log

@@ -166,6 +166,10 @@ inline void expect_identical(const Octree& ref, const Octree& got, const std::st
   EXPECT_EQ(a.depth, b.depth) << name << ": depth";
   EXPECT_EQ(a.node_count, b.node_count) << name << ": nodes";
   EXPECT_EQ(a.leaf_count, b.leaf_count) << name << ": leaves";
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(a.leaf_box.lo[k], b.leaf_box.lo[k]) << name << ": leaf box";
+    EXPECT_EQ(a.leaf_box.hi[k], b.leaf_box.hi[k]) << name << ": leaf box";
+  }
   EXPECT_EQ(ref.fill, got.fill) << name;
   EXPECT_EQ(ref.brick_base, got.brick_base) << name;
   EXPECT_EQ(0, std::memcmp(&ref.file_center, &got.file_center, sizeof(Vec3d))) << name;

@@ -359,5 +359,36 @@ TEST(Builder, SliversAndDegenerateTrianglesBuildFastAndAreCovered) {
   EXPECT_LT(t.header.leaf_count, 40000u);
 }
 
+// The header's leaf box (the traversal's clip, octree/build.h leaf_clip_box) holds every leaf
+// cell, and is at most one cell wider than the leaves' exact box on each side: on the bunny,
+// a sphere and a box whose faces lie on cell planes (vertices on planes), both fills, several
+// depths.
+TEST(Builder, LeafBoxHoldsEveryLeafAndIsTight) {
+  struct Model {
+    const char* name;
+    Mesh mesh;
+  };
+  std::vector<Model> models;
+  models.push_back({"bunny", load_mesh(test::asset("bunny.obj"))});
+  models.push_back({"sphere", test::make_sphere(24, 48)});
+  models.push_back({"box on planes", test::make_box(Vec3(-0.25f), Vec3(0.25f))});
+  for (const Model& m : models)
+    for (Fill fill : {Fill::Shell, Fill::Solid})
+      for (double r : {0.25, 0.125, 0.05, 0.02}) {
+        BuildOptions o;
+        o.resolution = r;
+        o.fill = fill;
+        const Octree t = build_octree(m.mesh, o);
+        const CellBox &b = t.header.leaf_box, e = t.leaf_cells_box();
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_LE(b.lo[k], e.lo[k]) << m.name << " r=" << r << " axis " << k;
+          EXPECT_GE(b.hi[k], e.hi[k]) << m.name << " r=" << r << " axis " << k;
+          EXPECT_LE(e.lo[k] - b.lo[k], 1u) << m.name << " r=" << r << " axis " << k;
+          EXPECT_LE(b.hi[k] - e.hi[k], 1u) << m.name << " r=" << r << " axis " << k;
+          EXPECT_LE(b.hi[k], 1u << t.header.depth);
+        }
+      }
+}
+
 }  // namespace
 }  // namespace oc

@@ -35,24 +35,32 @@ std::string hits_str(const std::vector<uint32_t>& v) {
   return s;
 }
 
+// Parameter p: case p % 7, the rays clipped to the header's leaf box (p < 7, the traversal as the
+// renderers run it) or to the root cube (p >= 7: traverse<..., ClipToLeafBox = false>, as before
+// issue 19), the same rays for both.
 class TraversalExact : public ::testing::TestWithParam<int> {};
 
 TEST_P(TraversalExact, ExactLeavesOutsideTheNearTieBound) {
-  const Case& c = cases()[size_t(GetParam())];
+  const int case_index = GetParam() % 7;
+  const bool root_clip = GetParam() >= 7;
+  const Case& c = cases()[size_t(case_index)];
   const ExactOracle oracle(c.tree);
+  const OctreeView view = c.tree.view();
   const int per_family = 12000;  // 7 cases x 12 families x 12,000 = 1,008,000 rays
   Tally tally;
   std::vector<std::string> messages(kdFamilyCount);
   std::vector<long> fam_ties(kdFamilyCount, 0);
   tbb::parallel_for(0, int(kdFamilyCount), [&](int fam) {
-    RayMakerD maker{{c.tree, std::mt19937_64(777 + 31 * fam + 1000 * GetParam())}};
+    RayMakerD maker{{c.tree, std::mt19937_64(777 + 31 * fam + 1000 * case_index)}};
     int shown = 0;
     for (int i = 0; i < per_family; ++i) {
       float tmin, tmax;
       const RayD ray = maker.make(fam, tmin, tmax);
       std::vector<Hit> hits;
       CollectVisitor v{&hits};
-      const TraversalResult tr = traverse(c.tree.view(), ray, tmin, tmax, v);
+      const TraversalResult tr =
+          root_clip ? traverse<RayD, CollectVisitor, true, false>(view, ray, tmin, tmax, v)
+                    : traverse(view, ray, tmin, tmax, v);
       const ExactResult ex = oracle.run(ray, double(tmin), double(tmax));
       ++tally.rays;
       tally.exact_decisions += ex.exact_decisions;
@@ -88,18 +96,19 @@ TEST_P(TraversalExact, ExactLeavesOutsideTheNearTieBound) {
   for (int f = 0; f < kdFamilyCount; ++f)
     ties += std::string(family_d_name(f)) + " " + std::to_string(fam_ties[size_t(f)]) + ", ";
   std::printf(
-      "[exact] %s: %ld rays, %ld near-ties (%s), %ld of them differ from exact, %ld failures, %ld "
+      "[exact] %s%s: %ld rays, %ld near-ties (%s), %ld of them differ from exact, %ld failures, "
+      "%ld "
       "exact decisions, bound %.3g leaves\n",
-      c.name.c_str(), tally.rays.load(), tally.near_ties.load(), ties.c_str(),
-      tally.mismatches_in_bound.load(), tally.failures.load(), tally.exact_decisions.load(),
-      near_tie_bound_leaves(c.tree.header, 0.0));
+      c.name.c_str(), root_clip ? " (root-cube clip)" : "", tally.rays.load(),
+      tally.near_ties.load(), ties.c_str(), tally.mismatches_in_bound.load(), tally.failures.load(),
+      tally.exact_decisions.load(), near_tie_bound_leaves(c.tree.header, 0.0));
   EXPECT_EQ(tally.failures.load(), 0) << c.name << ":\n" << all;
   RecordProperty("rays", int(tally.rays.load()));
   RecordProperty("near_ties", int(tally.near_ties.load()));
   RecordProperty("mismatches_in_bound", int(tally.mismatches_in_bound.load()));
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, TraversalExact, ::testing::Range(0, 7));
+INSTANTIATE_TEST_SUITE_P(Models, TraversalExact, ::testing::Range(0, 14));
 
 // The issue's example: the bunny at r = 0.02 (root_min = -0.64), eye y = -0.1 lies 3.5e-18 below
 // the plane -0.64 + 27 x 0.02 (exactly, from the doubles), so the parallel centre row of a
