@@ -85,6 +85,8 @@ class ObjParser {
   }
 
   void finish() {
+    if (faces_ == 0 && mesh_.positions.empty())
+      fail(path_, "not an OBJ file: no faces and no vertices found (no 'v' or 'f' lines)");
     if (faces_ == 0) {
       fail(path_, "no faces (" + std::to_string(mesh_.positions.size()) +
                       " vertices but no 'f' lines with 3 or more vertices)");

@@ -18,8 +18,26 @@ const ImVec4 kGreyText(0.7f, 0.7f, 0.7f, 1.0f), kRedText(1.0f, 0.45f, 0.4f, 1.0f
 }  // namespace
 
 void file_section(const FileInfo& info, FileActions& a) {
-  if (!ImGui::CollapsingHeader("File")) return;
   static char path[4096] = "";
+  // A model failed and none is shown: open the section once, with the failed path in the field
+  // and the keyboard in it, so the first thing a user can do is fix the path.
+  static std::string offered;  // the failed path last offered (offered once)
+  const bool offer = !info.failed_model.empty() && info.failed_model != offered;
+  if (offer) {
+    offered = info.failed_model;
+    std::snprintf(path, sizeof path, "%s", info.failed_model.c_str());
+    ImGui::SetNextItemOpen(true, ImGuiCond_Always);
+  }
+  if (info.failed_model.empty()) offered.clear();
+  if (!ImGui::CollapsingHeader("File")) return;
+  if (!info.failed_model.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, kRedText);
+    ImGui::TextWrapped(
+        "No model is shown. Type a model's path and press Enter, or drop a file on "
+        "the window.");
+    ImGui::PopStyleColor();
+  }
+  if (offer) ImGui::SetKeyboardFocusHere();
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.7f);
   const bool enter = ImGui::InputTextWithHint("##open", "model path (.obj, .ply, .ply.gz)", path,
                                               sizeof path, ImGuiInputTextFlags_EnterReturnsTrue);

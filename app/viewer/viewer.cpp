@@ -145,6 +145,7 @@ void ViewerApp::frame() {
     wire_range_ = WireRange{};
   }
 
+  window_.feed_imgui_keys();
   imgui_.begin_frame();
   const PanelInfo info = panel_info(fw, fh);
   const PanelFrame panel_frame{layout_, fb_scale_, unit_, fw};
@@ -267,6 +268,8 @@ PanelInfo ViewerApp::panel_info(int fw, int fh) const {
   p.background_status = render_.wait_status().text();  // the light cache being made
   p.error = error_;
   handoff_.fill(p.file);
+  if (!model_.has_octree() && !p.build_error.empty() && !p.building)
+    p.file.failed_model = model_.failed_path();
   return p;
 }
 

@@ -180,19 +180,44 @@ void Window::on_scroll(GLFWwindow* w, double dx, double dy) {
 }
 
 void Window::on_key(GLFWwindow* w, int key, int scancode, int action, int mods) {
-  bool text_input = false;
-  if (imgui_ready()) {
-    ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
-    text_input = ImGui::GetIO().WantTextInput;  // a text field has the keyboard
-  }
   const KeyAction a = action == GLFW_PRESS    ? KeyAction::Press
                       : action == GLFW_REPEAT ? KeyAction::Repeat
                                               : KeyAction::Release;
+  bool text_input = false;
+  if (imgui_ready()) {
+    // To ImGui at the next frame's start, one state change a key a frame (feed_imgui_keys).
+    self(w)->imgui_keys_.push(KeyStateEvent{key, scancode, mods, a});
+    text_input = ImGui::GetIO().WantTextInput;  // a text field has the keyboard
+  }
   self(w)->keys_.push(key, a, mods, text_input);
 }
 
+void Window::feed_imgui_keys() {
+  if (!imgui_ready()) return;
+  if (!read_keys_set_) {  // the keys ImGui reads: its key map (set by the GLFW backend) and mods
+    std::vector<int> keys{GLFW_KEY_LEFT_CONTROL, GLFW_KEY_RIGHT_CONTROL, GLFW_KEY_LEFT_SHIFT,
+                          GLFW_KEY_RIGHT_SHIFT,  GLFW_KEY_LEFT_ALT,      GLFW_KEY_RIGHT_ALT,
+                          GLFW_KEY_LEFT_SUPER,   GLFW_KEY_RIGHT_SUPER};
+    for (int k : ImGui::GetIO().KeyMap)
+      if (k >= 0) keys.push_back(k);
+    imgui_keys_.set_read_keys(std::move(keys));
+    read_keys_set_ = true;
+  }
+  imgui_keys_.drain_for_frame([&](const KeyStateEvent& e) {
+    const int action = e.action == KeyAction::Press    ? GLFW_PRESS
+                       : e.action == KeyAction::Repeat ? GLFW_REPEAT
+                                                       : GLFW_RELEASE;
+    if (e.character != 0)
+      ImGui_ImplGlfw_CharCallback(window_, e.character);
+    else
+      ImGui_ImplGlfw_KeyCallback(window_, e.key, e.scancode, action, e.mods);
+  });
+}
+
 void Window::on_char(GLFWwindow* w, unsigned int c) {
-  if (imgui_ready()) ImGui_ImplGlfw_CharCallback(w, c);
+  // In order with the keys (feed_imgui_keys).
+  if (imgui_ready() && c != 0)
+    self(w)->imgui_keys_.push(KeyStateEvent{0, 0, 0, KeyAction::Press, c});
 }
 
 void Window::on_drop(GLFWwindow* w, int count, const char** paths) {

@@ -49,6 +49,10 @@ class Window {
   // until the system reports that size.
   void resize_framebuffer(int width, int height);
   ViewportInput take_input();
+  // Hands the key events since the last frame to Dear ImGui, one state change a key (a tap
+  // within one frame is down for the next frame, up for the one after: KeyStateReplay); call it
+  // right before ImGui's NewFrame.
+  void feed_imgui_keys();
 
  private:
   static Window* self(GLFWwindow* w);
@@ -65,6 +69,8 @@ class Window {
   GLFWwindow* window_ = nullptr;
   ViewportInput input_;
   KeyQueue keys_;
+  KeyStateReplay imgui_keys_;
+  bool read_keys_set_ = false;
   int drag_button_ = -1;  // GLFW button that started a viewport drag, -1 when none
   bool drag_pans_ = false;
   double last_x_ = 0, last_y_ = 0;

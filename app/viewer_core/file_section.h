@@ -19,6 +19,9 @@ struct FileInfo {
   float turntable_deg_per_s = 30.0f;
   std::string last_scene;    // the scene file last saved
   std::string last_command;  // the command last copied
+  // The model that failed to load while no model is shown (the start model, or one opened
+  // since): the section opens with this path in its field, focused, so the user can correct it.
+  std::string failed_model;
 };
 
 struct FileActions {

@@ -56,6 +56,7 @@ ViewerModel::Change ViewerModel::poll(ViewSettings& settings, OctreeSink& sink) 
   const bool start = start_pending_;
   start_pending_ = false;
   if (!r->tree) {
+    if (!r->loaded_mesh) failed_path_ = r->model_path.empty() ? start_model_ : r->model_path;
     // Name the dropped file unless the message does already (the loaders' messages do).
     build_error_ = r->error;
     if (!r->model_path.empty() && r->error.find(r->model_path) == std::string::npos)
@@ -87,6 +88,7 @@ ViewerModel::Change ViewerModel::poll(ViewSettings& settings, OctreeSink& sink) 
   model_lo_ = wire_->bounds_lo;
   model_hi_ = wire_->bounds_hi;
   if (r->loaded_mesh) keep_mesh(*r);
+  failed_path_.clear();
   settings.resolution = tree.header.resolution;
   settings.fill = tree.fill;
   build_error_.clear();

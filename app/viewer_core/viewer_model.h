@@ -49,6 +49,9 @@ class ViewerModel {
   const Vec3d& bounds_hi() const { return model_hi_; }
   // The model shown (or the start model until one is).
   const std::string& model_path() const { return model_path_.empty() ? start_model_ : model_path_; }
+  // The model file whose last load failed (not a refused octree of a loaded mesh); empty after a
+  // model loads.
+  const std::string& failed_path() const { return failed_path_; }
   // The start model's first result has not arrived; once it has, its error (empty when shown).
   bool start_pending() const { return start_pending_; }
   const std::string& start_error() const { return start_error_; }
@@ -75,6 +78,7 @@ class ViewerModel {
   bool start_pending_ = true;  // the first build (the start model) has not finished
   std::string start_error_;
   std::string build_error_;  // the last refused or failed build or load
+  std::string failed_path_;  // the model file that failed to load, see failed_path()
 };
 
 }  // namespace oc

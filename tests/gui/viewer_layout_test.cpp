@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <vector>
 
 #include "app/viewer_core/colormap.h"
@@ -279,6 +280,89 @@ TEST(KeyQueue, IsBoundedKeepingTheNewest) {
   ASSERT_EQ(keys.size(), KeyQueue::kCapacity);
   EXPECT_EQ(keys.front().key, 10);
   EXPECT_EQ(keys.back().key, int(KeyQueue::kCapacity) + 9);
+}
+
+// A text field's key state (KeyStateReplay): a tap within one frame is down for one frame and up
+// for the next; Ctrl+A tapped within one frame keeps Ctrl down while A is down.
+TEST(KeyStateReplay, ATapHoldsItsKeyForOneFrame) {
+  KeyStateReplay r;
+  const int kCtrl = 341, kA = 65, kEnter = 257;
+  // One slow frame: Ctrl down, A down, A up, Ctrl up, then Enter tapped.
+  r.push({kCtrl, 0, 0, KeyAction::Press});
+  r.push({kA, 0, 2, KeyAction::Press});
+  r.push({kA, 0, 2, KeyAction::Release});
+  r.push({kCtrl, 0, 0, KeyAction::Release});
+  r.push({kEnter, 0, 0, KeyAction::Press});
+  r.push({kEnter, 0, 0, KeyAction::Release});
+  std::map<int, bool> down;
+  auto frame = [&] {
+    std::vector<KeyStateEvent> seen;
+    r.drain_for_frame([&](const KeyStateEvent& e) {
+      if (e.action != KeyAction::Repeat) down[e.key] = e.action == KeyAction::Press;
+      seen.push_back(e);
+    });
+    return seen;
+  };
+  // Frame 1: both presses, so ImGui sees Ctrl and A down together (select all).
+  EXPECT_EQ(frame().size(), 2u);
+  EXPECT_TRUE(down[kCtrl] && down[kA]);
+  // Frame 2: the releases and Enter's press (Enter changes for the first time this frame).
+  EXPECT_EQ(frame().size(), 3u);
+  EXPECT_FALSE(down[kCtrl] || down[kA]);
+  EXPECT_TRUE(down[kEnter]);
+  // Frame 3: Enter's release; then nothing is left.
+  EXPECT_EQ(frame().size(), 1u);
+  EXPECT_FALSE(down[kEnter]);
+  EXPECT_EQ(r.size(), 0u);
+  EXPECT_TRUE(frame().empty());
+}
+
+// Typing: letters ImGui does not read pass at once with their characters; a character after a
+// read key's press (Backspace, then "x") waits for the next frame, so ImGui, which takes a
+// frame's characters before its keys, deletes before it inserts.
+TEST(KeyStateReplay, TypingKeepsItsOrderAndFlows) {
+  KeyStateReplay r;
+  const int kBackspace = 259, kS = 83;
+  r.set_read_keys({kBackspace, 65});
+  auto ch = [](unsigned c) { return KeyStateEvent{0, 0, 0, KeyAction::Press, c}; };
+  // "ss", Backspace, "x": press s, 's', release s, press s, 's', release s, Backspace tap, 'x'.
+  for (int k = 0; k < 2; ++k) {
+    r.push({kS, 0, 0, KeyAction::Press});
+    r.push(ch('s'));
+    r.push({kS, 0, 0, KeyAction::Release});
+  }
+  r.push({kBackspace, 0, 0, KeyAction::Press});
+  r.push({kBackspace, 0, 0, KeyAction::Release});
+  r.push(ch('x'));
+  std::vector<std::vector<unsigned>> frames;  // characters and keys (as 1000 + key) a frame
+  while (r.size() > 0) {
+    frames.emplace_back();
+    r.drain_for_frame([&](const KeyStateEvent& e) {
+      if (e.character)
+        frames.back().push_back(e.character);
+      else if (e.key == kBackspace)
+        frames.back().push_back(1000 + unsigned(e.action == KeyAction::Press));
+    });
+    ASSERT_LT(frames.size(), 10u);
+  }
+  ASSERT_EQ(frames.size(), 2u);
+  // Frame 1: both s (unread keys do not wait) and Backspace's press; 'x' waits.
+  EXPECT_EQ(frames[0], (std::vector<unsigned>{'s', 's', 1001}));
+  // Frame 2: Backspace's release and 'x'.
+  EXPECT_EQ(frames[1], (std::vector<unsigned>{1000, 'x'}));
+}
+
+TEST(KeyStateReplay, RepeatsPassAndTheQueueIsBounded) {
+  KeyStateReplay r;
+  r.push({66, 0, 0, KeyAction::Press});
+  r.push({66, 0, 0, KeyAction::Repeat});
+  r.push({66, 0, 0, KeyAction::Repeat});
+  size_t n = 0;
+  r.drain_for_frame([&](const KeyStateEvent&) { ++n; });
+  EXPECT_EQ(n, 3u);  // a repeat changes no state: it does not wait for the next frame
+  for (size_t i = 0; i < KeyStateReplay::kCapacity + 5; ++i)
+    r.push({int(i % 2 ? 66 : 67), 0, 0, KeyAction::Press});
+  EXPECT_EQ(r.size(), KeyStateReplay::kCapacity);
 }
 
 // ---- wireframe levels --------------------------------------------------------------------

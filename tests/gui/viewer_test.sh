@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # GUI test of `octocloud view` under Xvfb (Mesa llvmpipe), CPU backend, bundled bunny, 480x360.
-#   viewer_test.sh frames|interactive|layout|taps|wait|turntable|escape|errors OCTOCLOUD [PYTHON]
+#   viewer_test.sh frames|interactive|layout|taps|fixmodel|wait|turntable|escape|errors OCTOCLOUD [PYTHON]
 # frames:      --frames N --screenshot: right size, shows the cloud (varied, unlike a view with the
 #              model out of sight), equal to `octocloud render` at the same settings; with the panel
 #              the window is the image plus the docked panel and status line, the image uncovered;
@@ -16,6 +16,9 @@
 #              hides all UI, the collapse button changes the image's width and back.
 # taps:        frames slowed to 400 ms (OC_VIEWER_SLOW_FRAME_MS): a key tapped (pressed and
 #              released) within one frame still takes effect (W, V, P).
+# fixmodel:    a bad --model opens the File section with its path in the field and the keyboard
+#              in it; with frames slowed to 300 ms, Ctrl+A, a typed path and Enter, each tapped
+#              within one frame, open the bundled bunny (the text field loses no key).
 # wait:        while a long light cache is being made (4096 samples a leaf: tens of seconds on
 #              2 cores), the image shows at once (lit by shadow rays, then by the cache's coarser
 #              levels, marked in the screenshot names), an orbit changes it within a second (at the
@@ -350,6 +353,31 @@ taps_inner() {
   stop_viewer
 }
 
+# ---- fixmodel: a bad model, then the right path typed with fast taps into the focused field ---
+fixmodel_inner() {
+  printf 'this is not a mesh\n' > "$work/bad.obj"
+  OC_VIEWER_SLOW_FRAME_MS=300 start_viewer fixmodel --spp 2 --model "$work/bad.obj" || return
+  sleep 2
+  local name
+  name=$(xdotool getwindowname "$wid")
+  [[ "$name" == *bunny* ]] && fail "the bunny is shown before it was typed: $name"
+  grep -q "not an OBJ file" err.txt || fail "stderr does not say what is wrong: $(cat err.txt)"
+  # Each key pressed and released a few ms apart, inside one 300 ms frame.
+  xdotool key --delay 5 ctrl+a
+  xdotool type --delay 5 "$here/../../assets/bunny.obj"
+  xdotool key --delay 5 Return
+  local t
+  for t in $(seq 1 150); do
+    name=$(xdotool getwindowname "$wid")
+    [[ "$name" == *bunny.obj* ]] && break
+    sleep 0.1
+  done
+  [[ "$name" == *bunny.obj* ]] || fail "the typed path did not open the bunny (title: $name)"
+  xdotool key Escape  # the field may still hold the keyboard: the first Esc leaves it
+  sleep 0.7
+  stop_viewer
+}
+
 # ---- wait: an orbit while a long light cache is being made shows within a second --------------
 # Presses P and waits (at most 2 s) for the new screenshot; prints its path.
 grab() {
@@ -525,16 +553,17 @@ case $part in
     xvfb bash "$here/$(basename "$0")" interactive-inner "$bin" "$py"
     exit $? ;;
   interactive-inner) interactive_inner ;;
-  layout | taps | wait | turntable | escape)
+  layout | taps | fixmodel | wait | turntable | escape)
     xvfb bash "$here/$(basename "$0")" "$part-inner" "$bin" "$py"
     exit $? ;;
   layout-inner) layout_inner ;;
   taps-inner) taps_inner ;;
+  fixmodel-inner) fixmodel_inner ;;
   wait-inner) wait_inner ;;
   turntable-inner) turntable_inner ;;
   escape-inner) escape_inner ;;
   errors) errors_part ;;
-  *) echo "usage: $0 frames|interactive|layout|taps|wait|turntable|escape|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
+  *) echo "usage: $0 frames|interactive|layout|taps|fixmodel|wait|turntable|escape|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
 esac
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"
