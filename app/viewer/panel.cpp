@@ -76,6 +76,42 @@ bool row_drag3(const char* label, const Field<S>& f, Vec3& v, float speed) {
   return changed;
 }
 
+// An expensive build waits for the user (PanelInfo::confirm_build): a modal question with Build
+// and Cancel; closing it otherwise (Esc) is Cancel.
+void confirm_build_popup(const PanelInfo& info, PanelActions& a) {
+  static bool asked = false;  // the popup was opened for the waiting build
+  const char* id = "Build this octree?";
+  if (info.confirm_build.empty()) {
+    asked = false;
+    return;
+  }
+  if (!ImGui::IsPopupOpen(id)) {
+    if (asked) {  // closed without an answer
+      a.build_declined = true;
+      asked = false;
+      return;
+    }
+    ImGui::OpenPopup(id);
+    asked = true;
+  }
+  ImGui::SetNextWindowSize(ImVec2(24.0f * ImGui::GetFontSize(), 0.0f));
+  if (ImGui::BeginPopupModal(id, nullptr, ImGuiWindowFlags_NoResize)) {
+    ImGui::TextWrapped("%s", info.confirm_build.c_str());
+    if (ImGui::Button("Build")) {
+      a.build_confirmed = true;
+      asked = false;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel (Esc)")) {
+      a.build_declined = true;
+      asked = false;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+}
+
 void octree_section(ViewSettings& s, const PanelInfo& info, PanelActions& a) {
   if (!ImGui::CollapsingHeader("Octree", ImGuiTreeNodeFlags_DefaultOpen)) return;
   resolution_field(s, info, a);  // a decimal entry and slider (app/viewer/panel_file.cpp)
@@ -322,6 +358,7 @@ PanelActions draw_panel(ViewSettings& s, const PanelInfo& info, const PanelFrame
     backend_section(info);
     ImGui::PopItemWidth();
   }
+  confirm_build_popup(info, a);
   ImGui::End();
   splitter(s, f);
   return a;

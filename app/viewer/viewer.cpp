@@ -267,6 +267,7 @@ PanelInfo ViewerApp::panel_info(int fw, int fh) const {
   p.screenshot_message = screenshot_message_;
   p.background_status = render_.wait_status().text();  // the light cache being made
   p.error = error_;
+  if (pending_build_) p.confirm_build = *pending_build_;
   handoff_.fill(p.file);
   if (!model_.has_octree() && !p.build_error.empty() && !p.building)
     p.file.failed_model = model_.failed_path();

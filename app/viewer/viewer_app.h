@@ -7,6 +7,7 @@
 #pragma once
 
 #include <chrono>
+#include <optional>
 #include <string>
 
 #include "app/cli.h"
@@ -83,6 +84,7 @@ class ViewerApp {
   ScreenshotRequest shot_;
   std::string screenshot_message_;
   std::string error_;
+  std::optional<std::string> pending_build_;  // an expensive build's question, waiting
   int exit_code_ = 0;
 };
 

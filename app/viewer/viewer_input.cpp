@@ -2,6 +2,9 @@
 #define GLFW_INCLUDE_NONE  // GL comes from glad
 #include <GLFW/glfw3.h>
 
+#include <iostream>
+#include <optional>
+
 #include "app/viewer/viewer_app.h"
 #include "app/viewer_core/orbit_camera.h"
 
@@ -90,7 +93,27 @@ void ViewerApp::handle_actions(const PanelActions& a) {
   }
   if (a.frame_model) frame_model();
   if (a.screenshot) shot_ = ScreenshotRequest{true, settings_.screenshot_with_panel, "", false};
-  if (a.rebuild) model_.rebuild(settings_);
+  if (a.build_confirmed && pending_build_) {
+    pending_build_.reset();
+    model_.rebuild(settings_);
+  }
+  if (a.build_declined && pending_build_) {  // back to what is shown
+    pending_build_.reset();
+    settings_.resolution = model_.shown_resolution();
+    settings_.fill = model_.shown_fill();
+  }
+  if (a.rebuild) {
+    // An expensive build (BuildForecast::needs_confirmation) waits for the user's answer.
+    const std::optional<BuildForecast> f = model_.forecast(settings_);
+    if (f && f->needs_confirmation()) {
+      pending_build_ = f->question(settings_.resolution, settings_.fill);
+      std::cout << "octocloud: " << *pending_build_ << " (waiting for Build or Cancel)\n"
+                << std::flush;
+    } else {
+      pending_build_.reset();
+      model_.rebuild(settings_);
+    }
+  }
   handoff_.apply(a.file, layout_.image.w, layout_.image.h);  // a saved scene: the image's size
 }
 

@@ -75,6 +75,9 @@ struct PanelInfo {
   std::string screenshot_message;  // path written, or why not
   std::string error;               // last exception caught at the frame boundary
   FileInfo file;                   // the File section (app/viewer_core/file_section.h)
+  // An edited resolution or fill whose build is forecast to be expensive, waiting for the user:
+  // the question in words (empty: none waiting). app/viewer_core/viewer_model.h, BuildForecast.
+  std::string confirm_build;
 };
 
 struct PanelActions {
@@ -83,7 +86,9 @@ struct PanelActions {
   bool reset_camera = false;
   bool frame_model = false;
   bool dismiss_error = false;
-  FileActions file;  // the File section's
+  bool build_confirmed = false;  // the waiting expensive build: build it
+  bool build_declined = false;   // ... or keep the shown octree (and its settings)
+  FileActions file;              // the File section's
 };
 
 // The views the image can show for this scene: optical depth only with the physical medium.

@@ -1,6 +1,9 @@
 #include "app/viewer_core/viewer_model.h"
 
+#include <algorithm>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 
 namespace oc {
 
@@ -107,6 +110,60 @@ void ViewerModel::fill_panel(PanelInfo& p, const ViewSettings& settings) const {
   p.finest_resolution = settings.fill == Fill::Solid ? finest_solid_ : finest_shell_;
   p.max_octree_mb = max_octree_mb_;
   if (wire_) p.wire_note = wire_->note;  // the boxes drawn: the viewer, which knows the view
+}
+
+}  // namespace oc
+
+namespace oc {
+
+std::string BuildForecast::question(double resolution, Fill fill) const {
+  std::ostringstream s;
+  s.precision(3);
+  s << "Build the octree at r = " << resolution << " (" << fill_name(fill) << ")? Up to ";
+  if (leaves >= 1000000)
+    s << double(leaves) / 1e6 << " M";
+  else
+    s << leaves;
+  s << " leaves, up to " << std::fixed << std::setprecision(2) << double(bytes) / 1073741824.0
+    << " GiB while it builds";
+  if (seconds >= 0)
+    s << ", up to about " << std::setprecision(seconds < 10 ? 1 : 0) << seconds << " s";
+  s << ". The shown octree stays until the new one is done.";
+  return s.str();
+}
+
+std::optional<BuildForecast> ViewerModel::forecast(const ViewSettings& settings) const {
+  if (!mesh_) return std::nullopt;
+  if (tree_info_.present && settings.resolution == tree_info_.resolution &&
+      settings.fill == tree_info_.fill)
+    return std::nullopt;
+  if (forecast_mesh_ != mesh_) {
+    forecast_nm_ = normalize_mesh(*mesh_);
+    forecast_mesh_ = mesh_;
+  }
+  BuildOptions o;
+  o.resolution = settings.resolution;
+  o.fill = settings.fill;
+  o.max_octree_mb = max_octree_mb_;
+  OctreeEstimate e;
+  try {
+    e = estimate_octree(forecast_nm_, o);
+  } catch (const Error&) {
+    return std::nullopt;  // an invalid resolution: the build says why
+  }
+  if (double(e.bytes) > max_octree_mb_ * 1048576.0) return std::nullopt;  // the build refuses it
+  BuildForecast f;
+  f.leaves = e.leaves;
+  f.bytes = e.bytes;
+  // The time at the shown build's rate when that build was big enough to measure one (its
+  // fixed costs dominate a small one), else at 2.5 M leaves a second (the CPU builder on the
+  // 2-core machine: 55 M leaves of the bunny in 21 s). The leaves are the estimate's upper bound,
+  // so is the time, roughly.
+  double rate = 2.5e6;
+  if (tree_info_.present && tree_info_.leaves > 100000 && tree_info_.build_seconds > 0)
+    rate = double(tree_info_.leaves) / tree_info_.build_seconds;
+  f.seconds = double(f.leaves) / rate;
+  return f;
 }
 
 }  // namespace oc

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "app/viewer_core/octree_builder_thread.h"
@@ -18,6 +19,21 @@ class OctreeSink {
   virtual ~OctreeSink() = default;
   // Render this finished octree from now on (accumulation restarts).
   virtual void show_octree(std::shared_ptr<const Octree> tree) = 0;
+};
+
+// What a build at other settings would cost, before it runs: the octree estimate's upper bounds
+// of the leaves and of the build's memory, and the time at the shown build's rate (or a measured
+// default). An edit forecast over either limit waits for a confirmation instead of building.
+struct BuildForecast {
+  uint64_t leaves = 0;  // upper bound of the leaves
+  uint64_t bytes = 0;   // upper bound of the build's peak memory
+  double seconds = -1;  // build time at the leaves' bound; < 0: unknown
+  static constexpr double kConfirmBytes = 1024.0 * 1048576.0;  // 1 GiB
+  static constexpr double kConfirmSeconds = 3.0;
+  bool needs_confirmation() const {
+    return double(bytes) > kConfirmBytes || seconds > kConfirmSeconds;
+  }
+  std::string question(double resolution, Fill fill) const;  // "Build r = ...: about ..."
 };
 
 class ViewerModel {
@@ -56,6 +72,12 @@ class ViewerModel {
   bool start_pending() const { return start_pending_; }
   const std::string& start_error() const { return start_error_; }
   bool building() const { return builder_.busy(); }
+  // The cost of building at these settings (none without a loaded mesh, or at the shown octree's
+  // resolution and fill). Normalises the mesh the first time (one pass over the vertices).
+  std::optional<BuildForecast> forecast(const ViewSettings& settings) const;
+  // The shown octree's resolution and fill (to go back to when a build is declined).
+  double shown_resolution() const { return tree_info_.resolution; }
+  Fill shown_fill() const { return tree_info_.fill; }
   // The octree, build, budget and wireframe figures of the panel.
   void fill_panel(PanelInfo& p, const ViewSettings& settings) const;
 
@@ -79,6 +101,9 @@ class ViewerModel {
   std::string start_error_;
   std::string build_error_;  // the last refused or failed build or load
   std::string failed_path_;  // the model file that failed to load, see failed_path()
+  // forecast()'s normalised mesh, made once for mesh_ (UI thread only, hence no lock).
+  mutable std::shared_ptr<const Mesh> forecast_mesh_;
+  mutable NormalizedMesh forecast_nm_;
 };
 
 }  // namespace oc

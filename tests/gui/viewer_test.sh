@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # GUI test of `octocloud view` under Xvfb (Mesa llvmpipe), CPU backend, bundled bunny, 480x360.
-#   viewer_test.sh frames|interactive|layout|taps|fixmodel|wait|turntable|escape|errors OCTOCLOUD [PYTHON]
+#   viewer_test.sh frames|interactive|layout|taps|fixmodel|confirm|wait|turntable|escape|errors OCTOCLOUD [PYTHON]
 # frames:      --frames N --screenshot: right size, shows the cloud (varied, unlike a view with the
 #              model out of sight), equal to `octocloud render` at the same settings; with the panel
 #              the window is the image plus the docked panel and status line, the image uncovered;
@@ -19,6 +19,10 @@
 # fixmodel:    a bad --model opens the File section with its path in the field and the keyboard
 #              in it; with frames slowed to 300 ms, Ctrl+A, a typed path and Enter, each tapped
 #              within one frame, open the bundled bunny (the text field loses no key).
+# confirm:     a click at the resolution slider's left end (the finest the budget allows, about
+#              a 100 M leaf build for the bunny) builds nothing: a question with the estimate
+#              waits (printed on stdout too), Esc answers Cancel, the shown octree and image stay,
+#              and a second Esc quits.
 # wait:        while a long light cache is being made (4096 samples a leaf: tens of seconds on
 #              2 cores), the image shows at once (lit by shadow rays, then by the cache's coarser
 #              levels, marked in the screenshot names), an orbit changes it within a second (at the
@@ -378,6 +382,26 @@ fixmodel_inner() {
   stop_viewer
 }
 
+# ---- confirm: an expensive resolution asks before it builds ----------------------------------
+confirm_inner() {
+  start_viewer confirm --spp 2 || return
+  sleep 2.5
+  snap before p 2
+  # 480x360 with the docked panel at the default scale: the resolution slider spans x 110-208 at
+  # y 103 of the window (a screenshot of this layout shows it there); its left end is the finest.
+  xdotool mousemove --window "$wid" 112 103 click 1
+  sleep 1.5
+  grep -q "waiting for Build or Cancel" out.txt || fail "no question before an expensive build: $(cat out.txt)"
+  grep -q "Up to .* leaves, up to .* GiB" out.txt || fail "the question gives no estimate: $(cat out.txt)"
+  xdotool mousemove --window "$wid" 600 250
+  xdotool key Escape  # closes the question: Cancel
+  sleep 1
+  kill -0 "$pid" 2>/dev/null || fail "Esc on the question closed the viewer"
+  snap after p 2
+  check $png same before.png after.png 0
+  stop_viewer
+}
+
 # ---- wait: an orbit while a long light cache is being made shows within a second --------------
 # Presses P and waits (at most 2 s) for the new screenshot; prints its path.
 grab() {
@@ -553,17 +577,18 @@ case $part in
     xvfb bash "$here/$(basename "$0")" interactive-inner "$bin" "$py"
     exit $? ;;
   interactive-inner) interactive_inner ;;
-  layout | taps | fixmodel | wait | turntable | escape)
+  layout | taps | fixmodel | confirm | wait | turntable | escape)
     xvfb bash "$here/$(basename "$0")" "$part-inner" "$bin" "$py"
     exit $? ;;
   layout-inner) layout_inner ;;
   taps-inner) taps_inner ;;
   fixmodel-inner) fixmodel_inner ;;
+  confirm-inner) confirm_inner ;;
   wait-inner) wait_inner ;;
   turntable-inner) turntable_inner ;;
   escape-inner) escape_inner ;;
   errors) errors_part ;;
-  *) echo "usage: $0 frames|interactive|layout|taps|fixmodel|wait|turntable|escape|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
+  *) echo "usage: $0 frames|interactive|layout|taps|fixmodel|confirm|wait|turntable|escape|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
 esac
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"
