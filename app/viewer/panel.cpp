@@ -229,16 +229,25 @@ void overlay_section(ViewSettings& s, const PanelInfo& info) {
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
   ImGui::SliderFloat("opacity", &s.wire.opacity, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
   if (s.wireframe) {
-    if (info.wire_level >= 0)
-      ImGui::Text("%zu boxes, level %d of %u", info.wire_boxes, info.wire_level, info.tree.depth);
-    else
+    // What the boxes are, in leaves: the automatic level draws coarser cells when leaves would
+    // be a wash of lines.
+    if (info.wire_level < 0) {
       ImGui::Text("%zu boxes, every level", info.wire_boxes);
+    } else if (uint32_t(info.wire_level) >= info.tree.depth) {
+      ImGui::Text("showing the leaves (%zu boxes)", info.wire_boxes);
+    } else {
+      const uint32_t side = 1u << (info.tree.depth - uint32_t(info.wire_level));
+      ImGui::TextWrapped("showing cells of %u x %u x %u leaves (%zu boxes, level %d of %u)%s", side,
+                         side, side, info.wire_boxes, info.wire_level, info.tree.depth,
+                         s.wire.levels == WireLevels::Readable ? "; zoom in for the leaves" : "");
+    }
   }
   if (!info.wire_note.empty()) wrapped_colored(kGrey, info.wire_note);
 }
 
-void camera_section(ViewSettings& s, PanelActions& a) {
+void camera_section(ViewSettings& s, const PanelInfo& info, PanelActions& a) {
   if (!ImGui::CollapsingHeader("Camera")) return;
+  camera_views(info.file, a.file);  // saved views and the turntable (app/viewer/panel_file.cpp)
   if (ImGui::Button("Reset (R)")) a.reset_camera = true;
   ImGui::SameLine();
   if (ImGui::Button("Frame model (F)")) a.frame_model = true;
@@ -347,7 +356,7 @@ PanelActions draw_panel(ViewSettings& s, const PanelInfo& info, const PanelFrame
     light_section(s);
     render_section(s, info);
     overlay_section(s, info);
-    camera_section(s, a);
+    camera_section(s, info, a);
     if (ImGui::CollapsingHeader("Screenshot", ImGuiTreeNodeFlags_DefaultOpen)) {
       if (ImGui::Button("Save PNG (P)")) a.screenshot = true;
       ImGui::SameLine();

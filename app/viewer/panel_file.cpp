@@ -69,6 +69,10 @@ void file_section(const FileInfo& info, FileActions& a) {
     ImGui::TextWrapped("%s", info.last_scene.c_str());
     ImGui::PopStyleColor();
   }
+}
+
+// The Camera section's saved views (keys 1-4, Ctrl+1-4) and the turntable (T).
+void camera_views(const FileInfo& info, FileActions& a) {
   ImGui::TextUnformatted("views");
   for (int k = 0; k < CameraBookmarks::kSlots; ++k) {
     ImGui::SameLine();

@@ -9,6 +9,9 @@ namespace oc {
 
 // The File section; what was asked goes into `a`.
 void file_section(const FileInfo& info, FileActions& a);
+// The saved views and the turntable, drawn in the Camera section (their state and actions are
+// the File section's structs: the hand-off keeps them).
+void camera_views(const FileInfo& info, FileActions& a);
 
 // The resolution as a decimal number: a text entry parsed with parse_decimal (the same double
 // as --res from the same text), shown with the digits it needs (decimal_text), and a logarithmic
