@@ -210,8 +210,13 @@ void render_section(ViewSettings& s, const PanelInfo& info) {
                        info.image_width, info.image_height);
   else
     ImGui::Text("%dx%d pixels", info.image_width, info.image_height);
-  if (s.scene.estimator == LightEstimator::LightCache && info.light_cache_seconds > 0)
-    ImGui::Text("light cache built in %.3f s", info.light_cache_seconds);
+  // "built in" only once no finer level is still being made (the status line's text then).
+  if (s.scene.estimator == LightEstimator::LightCache) {
+    if (!info.background_status.empty())
+      ImGui::TextColored(kGrey, "%s (still running)", info.background_status.c_str());
+    else if (info.light_cache_seconds > 0)
+      ImGui::Text("light cache built in %.3f s", info.light_cache_seconds);
+  }
 }
 
 void overlay_section(ViewSettings& s, const PanelInfo& info) {

@@ -13,11 +13,24 @@ set -uo pipefail
 bin=${1:-.device}
 out=${OUT:-$PWD/gpu-out}
 mkdir -p "$out"
-[ -d "$bin/gl/x" ] || { echo "no $bin/gl/x: run scripts/device/fetch-viewer-packages.sh here first" >&2; exit 1; }
-for f in "$bin"/gl/*.deb; do dpkg -x "$f" /; done
-ldconfig
-mkdir -p /opt/x
-for f in "$bin"/gl/x/*.deb; do dpkg -x "$f" /opt/x; done
+# The packages come from GL_DIR (default BIN_DIR/gl). When the binaries and the packages do not
+# fit one carry (64 MiB), two calls on the same warm machine: the first with GL_DIR set and
+# UNPACK_ONLY=1 (the packages carried, unpacked, nothing run), the second right after with the
+# binaries only (the unpacked /opt/x is still there).
+gl=${GL_DIR:-$bin/gl}
+if [ -d "$gl/x" ]; then
+  for f in "$gl"/*.deb; do dpkg -x "$f" /; done
+  ldconfig
+  mkdir -p /opt/x
+  for f in "$gl"/x/*.deb; do dpkg -x "$f" /opt/x; done
+elif [ ! -x /opt/x/usr/bin/Xvfb ]; then
+  echo "no $gl/x and nothing unpacked in /opt/x: run scripts/device/fetch-viewer-packages.sh here first" >&2
+  exit 1
+fi
+if [ "${UNPACK_ONLY:-0}" = 1 ]; then
+  echo "unpacked $gl into / and /opt/x"
+  exit 0
+fi
 x=/opt/x/usr/lib/x86_64-linux-gnu
 # Xvfb runs xkbcomp from its built-in path.
 [ -e /usr/bin/xkbcomp ] || ln -s /opt/x/usr/bin/xkbcomp /usr/bin/xkbcomp
@@ -37,6 +50,12 @@ for vendor in nvidia mesa; do
     echo "exit $?"
   done
 done
+# The bundled physical cloud in the viewer at 1080p (issue 20: passes a second at 1 spp).
+export __GLX_VENDOR_LIBRARY_NAME=nvidia
+echo "=== GLX vendor nvidia, 1920x1080, the bundled cloud (physical)"
+timeout 120 "$bin/octocloud" view --backend cuda --scene assets/scenes/bunny-cloud.json --size 1920x1080 \
+  --frames 240 --screenshot "$out/view-cloud-1920x1080.png" 2>&1 | tail -n 15
+echo "exit $?"
 timeout 120 "$bin/octocloud" render --backend cuda --light-cache on --size 1280x720 --spp 240 --out "$out/render-1280x720.png" 2>&1 | tail -n 3
 kill "$xvfb" 2>/dev/null
 tail -n 5 "$out/xvfb.log"
