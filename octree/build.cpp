@@ -135,10 +135,15 @@ MeshFrame mesh_frame(const Mesh& mesh) {
   return f;
 }
 
-CellBox leaf_clip_box(const MeshFrame& f, const OctreeHeader& h) {
+void mesh_box_in_cells(const MeshFrame& f, const OctreeHeader& h, double k, Vec3d& lo, Vec3d& hi) {
   const double inv = 1.0 / h.resolution;
-  const Vec3d l = (((f.lo - f.center) * f.scale) - h.root_min) * inv;
-  const Vec3d u = (((f.hi - f.center) * f.scale) - h.root_min) * inv;
+  lo = (((f.lo - f.center) * f.scale) - h.root_min) * inv * k;
+  hi = (((f.hi - f.center) * f.scale) - h.root_min) * inv * k;
+}
+
+CellBox leaf_clip_box(const MeshFrame& f, const OctreeHeader& h) {
+  Vec3d l, u;
+  mesh_box_in_cells(f, h, 1.0, l, u);
   const double cells = double(1u << h.depth);
   CellBox b;
   for (int a = 0; a < 3; ++a) {
@@ -152,14 +157,12 @@ CellBox leaf_clip_box(const MeshFrame& f, const OctreeHeader& h) {
 }
 
 NormalizedMesh normalize_mesh(const Mesh& mesh) {
-  const MeshFrame f = mesh_frame(mesh);
   NormalizedMesh out;
-  out.file_center = f.center;
-  out.scale = f.scale;
+  out.frame = mesh_frame(mesh);
   out.triangles = &mesh.triangles;
   out.positions.resize(mesh.positions.size());
   for (size_t i = 0; i < mesh.positions.size(); ++i)
-    out.positions[i] = (Vec3d(mesh.positions[i]) - out.file_center) * out.scale;
+    out.positions[i] = (Vec3d(mesh.positions[i]) - out.frame.center) * out.frame.scale;
   return out;
 }
 
@@ -275,11 +278,11 @@ Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
 
   Octree tree;
   tree.fill = opt.fill;
-  tree.file_center = nm.file_center;
-  tree.scale = nm.scale;
+  tree.file_center = nm.frame.center;
+  tree.scale = nm.frame.scale;
   tree.header = octree_header_for(opt);
   OctreeHeader& h = tree.header;
-  h.leaf_box = leaf_clip_box(mesh_frame(mesh), h);
+  h.leaf_box = leaf_clip_box(nm.frame, h);
   const uint32_t cells = 1u << depth;
 
   // Vertices in cell units relative to the root's minimum corner (cell i spans [i, i + 1]).

@@ -32,15 +32,6 @@ struct BuildOptions {
   std::function<void(const OctreeEstimate&)> on_estimate;
 };
 
-// The mesh in the normalised world frame (double precision, host memory).
-struct NormalizedMesh {
-  std::vector<Vec3d> positions;
-  const std::vector<std::array<uint32_t, 3>>* triangles = nullptr;
-  Vec3d file_center{};
-  double scale = 1.0;
-};
-NormalizedMesh normalize_mesh(const Mesh& mesh);
-
 // The normalisation normalize_mesh applies (world = (file - center) * scale) and the mesh's box
 // in file units, as doubles. Throws oc::Error for a zero or non-finite extent.
 struct MeshFrame {
@@ -49,6 +40,20 @@ struct MeshFrame {
   double scale = 1.0;
 };
 MeshFrame mesh_frame(const Mesh& mesh);
+
+// The mesh in the normalised world frame (double precision, host memory), with the frame that
+// normalised it.
+struct NormalizedMesh {
+  std::vector<Vec3d> positions;
+  const std::vector<std::array<uint32_t, 3>>* triangles = nullptr;
+  MeshFrame frame;
+};
+NormalizedMesh normalize_mesh(const Mesh& mesh);
+
+// The box of the mesh of frame f in cell units of the octree of header h, each cell cut into k
+// along every axis (k = 1: leaf cells; x is (((file x - center) * scale) - root_min) / r * k, the
+// operations that give the vertices in cell units). Not clamped to the root.
+void mesh_box_in_cells(const MeshFrame& f, const OctreeHeader& h, double k, Vec3d& lo, Vec3d& hi);
 
 // The header's leaf box (OctreeHeader::leaf_box, the traversal's clip) for a mesh of frame f in
 // the octree of header h: the closed cells that touch the mesh's box, by the rule the voxeliser

@@ -195,9 +195,8 @@ inline uint32_t checked_u32(uint64_t n, const char* what) {
 // transform of the file box.
 inline void lattice_box(const MeshFrame& f, const OctreeHeader& h, double k, int64_t lo[3],
                         int64_t hi[3]) {
-  const double inv = 1.0 / h.resolution;
-  const Vec3d l = (((f.lo - f.center) * f.scale) - h.root_min) * inv * k;
-  const Vec3d u = (((f.hi - f.center) * f.scale) - h.root_min) * inv * k;
+  Vec3d l, u;
+  mesh_box_in_cells(f, h, k, l, u);
   const int64_t cells = int64_t(1u << h.depth) * int64_t(k);
   for (int a = 0; a < 3; ++a) {
     lo[a] = std::max<int64_t>(0, int64_t(std::floor(l[a])));

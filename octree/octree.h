@@ -46,13 +46,13 @@ static_assert(sizeof(OctreeBrick) == 16, "a brick is 16 bytes");
 enum class Fill { Shell, Solid };
 constexpr EnumName<Fill> kFillNames[] = {{Fill::Shell, "shell"}, {Fill::Solid, "solid"}};
 
-// Plain-old-data description shared by host and device.
 // A box of leaf cells, [lo, hi) per axis (leaf units from the root's minimum corner).
 struct CellBox {
   uint32_t lo[3] = {0, 0, 0};
   uint32_t hi[3] = {0, 0, 0};
 };
 
+// Plain-old-data description shared by host and device.
 struct OctreeHeader {
   Vec3d root_min{};         // world units
   double root_size = 1.0;   // world units, = resolution * 2^depth

@@ -33,7 +33,8 @@ struct BuildForecast {
   bool needs_confirmation() const {
     return double(bytes) > kConfirmBytes || seconds > kConfirmSeconds;
   }
-  std::string question(double resolution, Fill fill) const;  // "Build r = ...: about ..."
+  // "Build the octree at r = ... (fill)? Up to N leaves, up to M GiB ..., up to about T s."
+  std::string question(double resolution, Fill fill) const;
 };
 
 class ViewerModel {
