@@ -73,7 +73,7 @@ oc_layer(oc_base base)
 oc_layer(oc_mesh mesh SOURCES mesh/input_limits.cpp mesh/mesh_load.cpp mesh/mesh_obj.cpp mesh/mesh_ply.cpp
          DEPS oc_base LINK ZLIB::ZLIB)
 # The sparse octree: voxelisation, solid fill, flattening, the parametric traversal.
-oc_layer(oc_octree octree SOURCES octree/bricks.cpp octree/build.cpp octree/build_pipeline_cpu.cpp octree/coverage.cpp
+oc_layer(oc_octree octree SOURCES octree/bricks.cpp octree/tree64.cpp octree/build.cpp octree/build_pipeline_cpu.cpp octree/coverage.cpp
          octree/host_exec.cpp
          octree/leaf_boundary.cpp octree/resolution_budget.cpp octree/solid_fill.cpp
          DEPS oc_mesh LINK TBB::tbb)

@@ -4,7 +4,8 @@
 // it passes with t >= 0, one value written per pixel. One source for the CPU (TBB) and CUDA
 // (nvcc); counts compared pixel by pixel. Not a test: it prints figures and never fails on time.
 //
-//   oc_trav_bench [--views bunny1024,bunny1080,dragon] [--launches 50] [--cpu-size 640]
+//   oc_trav_bench [--views bunny1024,bunny1080,dragon,dragon-solid] [--launches 50] [--cpu-size
+//   640]
 //                 [--cpu-repeats 5] [--no-gpu] [--no-cpu] [--json FILE]
 #include <nanovdb/NanoVDB.h>
 #include <nanovdb/util/GridBuilder.h>
@@ -34,6 +35,7 @@
 #include "base/check.h"
 #include "octree/build.h"
 #include "octree/traversal.h"
+#include "octree/traversal_binary.h"
 #include "octree/traversal_revelles.h"
 #include "render/camera.h"
 #include "render/pixel_tiles.h"
@@ -57,9 +59,10 @@ struct CountOnly {
   }
 };
 
-// kBricks: the renderers' traversal (clipped to the header's leaf box); kBricksRootClip: the same
-// clipped to the root cube, as before issue 19.
-enum OursVariant { kBricks = 0, kRevelles = 1, kBricksInlineSetup = 2, kBricksRootClip = 3 };
+// kOurs: the renderers' traversal (the 64-tree, clipped to the header's leaf box); kBinary: the
+// binary traversal it replaced (issue 19), same clip; kOursRootClip: the 64-tree clipped to the
+// root cube; kOursInlineSetup: the set-up inlined instead of called.
+enum OursVariant { kOurs = 0, kRevelles = 1, kOursInlineSetup = 2, kOursRootClip = 3, kBinary = 4 };
 
 // The pixel of launch index i: row-major (a warp is a 32 x 1 strip), or in the renderer's 8 x 4
 // tiles (render/pixel_tiles.h). False: the tiled launch's padding.
@@ -86,12 +89,14 @@ struct OursKernel {
     const Ray ray = camera_ray(cam, int(x), int(y), 0.5f, 0.5f);
     CountOnly v;
     TraversalResult r;
-    if (Variant == kBricks)
+    if (Variant == kOurs)
       r = traverse(tree, ray, 0.0f, oc_inf(), v);
-    else if (Variant == kBricksInlineSetup)
+    else if (Variant == kOursInlineSetup)
       r = traverse<Ray, CountOnly, false>(tree, ray, 0.0f, oc_inf(), v);
-    else if (Variant == kBricksRootClip)
+    else if (Variant == kOursRootClip)
       r = traverse<Ray, CountOnly, true, false>(tree, ray, 0.0f, oc_inf(), v);
+    else if (Variant == kBinary)
+      r = traverse_binary(tree, ray, 0.0f, oc_inf(), v);
     else
       r = traverse_revelles(tree, ray, 0.0f, oc_inf(), v);
     const uint32_t pixel = y * uint32_t(cam.width) + x;
@@ -113,7 +118,7 @@ OC_HD OC_INLINE NanoRay nano_ray(const Ray& ray, const Vec3d& root_min, double i
   return NanoRay(eye, dir, 0.0f, 3.0e38f);
 }
 
-enum NanoVariant { kHdda = 0, kDda = 1 };
+enum NanoVariant { kHdda = 0, kDda = 1, kHddaFused = 2 };
 
 // HDDA count: leap-frog empty nodes and tiles at their own size, voxel steps inside leaf nodes;
 // after each step the size of what lies just past the crossing (probed a small Delta along the
@@ -133,6 +138,37 @@ OC_HD uint32_t nano_hdda_count(AccT& acc, const nanovdb::CoordBBox& bbox, NanoRa
     if (!hdda.step()) break;
     ijk = nanovdb::RoundDown<nanovdb::Coord>(ray(hdda.time() + kDelta));
     hdda.update(ray, acc.getDim(ijk, ray));
+  }
+  return n;
+}
+
+// HDDA with one accessor query a step where it can: probeLeaf answers both "how big is what lies
+// here" (a leaf node: voxel steps) and, from the leaf it returns, the voxel's state; only where no
+// leaf node is found does the step ask getDim for the empty node's or tile's size.
+template <class AccT>
+OC_HD uint32_t nano_hdda_fused_count(AccT& acc, const nanovdb::CoordBBox& bbox, NanoRay ray,
+                                     uint32_t& steps) {
+  steps = 0;
+  if (!ray.clip(bbox)) return 0;
+  const float kDelta = 1e-4f;  // voxels
+  nanovdb::Coord ijk = nanovdb::RoundDown<nanovdb::Coord>(ray(ray.t0() + kDelta));
+  const auto* leaf = acc.probeLeaf(ijk);  // the leaf node last found, or null
+  // A leaf node's size as getDim gives it (a leaf flagged to be skipped counts as its own size).
+  auto leaf_dim = [](const auto* l) { return (l->flags() & 1u) ? 8 : 1; };
+  nanovdb::HDDA<NanoRay, nanovdb::Coord> hdda(ray,
+                                              leaf ? leaf_dim(leaf) : int(acc.getDim(ijk, ray)));
+  uint32_t n = 0;
+  for (;;) {
+    ++steps;
+    if (hdda.dim() == 1) {  // the voxel's state from the leaf node in hand where it holds it
+      const nanovdb::Coord v = hdda.voxel();
+      if (!(leaf && (v & ~7) == leaf->origin())) leaf = acc.probeLeaf(v);
+      if (leaf && leaf->isActive(v)) ++n;
+    }
+    if (!hdda.step()) break;
+    ijk = nanovdb::RoundDown<nanovdb::Coord>(ray(hdda.time() + kDelta));
+    leaf = acc.probeLeaf(ijk);
+    hdda.update(ray, leaf ? leaf_dim(leaf) : int(acc.getDim(ijk, ray)));
   }
   return n;
 }
@@ -168,8 +204,9 @@ struct NanoKernel {
     auto acc = grid->getAccessor();
     uint32_t steps = 0;
     const NanoRay nr = nano_ray(ray, root_min, inv_res);
-    out.count[pixel] = Variant == kHdda ? nano_hdda_count(acc, bbox, nr, steps)
-                                        : nano_dda_count(acc, bbox, nr, steps);
+    out.count[pixel] = Variant == kHdda        ? nano_hdda_count(acc, bbox, nr, steps)
+                       : Variant == kHddaFused ? nano_hdda_fused_count(acc, bbox, nr, steps)
+                                               : nano_dda_count(acc, bbox, nr, steps);
     out.steps[pixel] = steps;
   }
 };
@@ -193,6 +230,7 @@ struct ViewSpec {
   std::string name, scene;
   double res;
   int w, h;
+  Fill fill = Fill::Shell;
 };
 
 struct Result {
@@ -219,7 +257,7 @@ int main(int argc, char** argv) {
   CLI::App app{"octocloud traversal against NanoVDB's HDDA"};
   const char* env_assets = std::getenv("OCTOCLOUD_ASSETS");
   const std::string assets = env_assets ? env_assets : OC_ASSET_DIR;
-  std::string views_arg = "bunny1024,bunny1080,dragon", json_path;
+  std::string views_arg = "bunny1024,bunny1080,dragon,dragon-solid", json_path;
   int launches = 50, cpu_size = 640, cpu_repeats = 5;
   bool no_gpu = false, no_cpu = false;
   app.add_option("--views", views_arg);
@@ -231,15 +269,18 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_path);
   CLI11_PARSE(app, argc, argv);
 
-  std::vector<ViewSpec> all = {{"bunny1024", assets + "/scenes/bunny.json", 0.02, 1024, 1024},
-                               {"bunny1080", assets + "/scenes/bunny.json", 0.02, 1920, 1080},
-                               {"dragon", assets + "/scenes/dragon.json", 0.005, 800, 600}};
+  std::vector<ViewSpec> all = {
+      {"bunny1024", assets + "/scenes/bunny.json", 0.02, 1024, 1024},
+      {"bunny1080", assets + "/scenes/bunny.json", 0.02, 1920, 1080},
+      {"dragon", assets + "/scenes/dragon.json", 0.005, 800, 600},
+      {"dragon-solid", assets + "/scenes/dragon.json", 0.002, 1920, 1080, Fill::Solid}};
   json report = json::array();
   for (const ViewSpec& spec : all) {
-    if (views_arg.find(spec.name) == std::string::npos) continue;
+    if (("," + views_arg + ",").find("," + spec.name + ",") == std::string::npos) continue;
     RenderJob job;
     load_scene_file(spec.scene, job);
     job.build.resolution = spec.res;
+    job.build.fill = spec.fill;
     const Mesh mesh = load_mesh(job.model);
     const Octree tree = build_octree(mesh, job.build);
     const OctreeHeader& hd = tree.header;
@@ -262,17 +303,19 @@ int main(int argc, char** argv) {
     const double nano_bytes = double(handle.size());
     std::printf("\n== %s: r = %g, depth %u, %u leaves, %ux%u\n", spec.name.c_str(), hd.resolution,
                 hd.depth, hd.leaf_count, spec.w, spec.h);
+    const size_t binary_bytes =
+        size_t(tree.brick_base) * sizeof(OctreeNode) + tree.bricks.size() * sizeof(OctreeBrick);
     std::printf(
-        "memory: ours %zu B (%.2f B/leaf: %u nodes above the bricks x 8 + %zu bricks x 16), "
-        "before %zu B (%.2f B/leaf), NanoVDB %.0f B (%.1f B/leaf)\n",
-        tree.traversal_bytes(), double(tree.traversal_bytes()) / hd.leaf_count, tree.brick_base,
-        tree.bricks.size(), tree.bytes(), double(tree.bytes()) / hd.leaf_count, nano_bytes,
-        nano_bytes / hd.leaf_count);
+        "memory: ours %zu B (%.2f B/leaf: %zu upper 64-tree nodes + %zu bricks, x 16), binary "
+        "traversal %zu B (%.2f B/leaf), all binary nodes %zu B, NanoVDB %.0f B (%.1f B/leaf)\n",
+        tree.traversal_bytes(), double(tree.traversal_bytes()) / hd.leaf_count, tree.upper64.size(),
+        tree.bricks.size(), binary_bytes, double(binary_bytes) / hd.leaf_count, tree.bytes(),
+        nano_bytes, nano_bytes / hd.leaf_count);
     json jv = {{"view", spec.name},
                {"leaves", hd.leaf_count},
                {"depth", hd.depth},
                {"bytes_ours", tree.traversal_bytes()},
-               {"bytes_before", tree.bytes()},
+               {"bytes_binary_traversal", binary_bytes},
                {"bytes_nanovdb", nano_bytes}};
 
     auto camera_for = [&](int w, int h) { return make_camera_frame(job.camera, w, h); };
@@ -303,8 +346,43 @@ int main(int argc, char** argv) {
           if (threads == 1)
             limit = std::make_unique<tbb::global_control>(
                 tbb::global_control::max_allowed_parallelism, 1);
+          struct CpuContender {
+            const char* who;
+            std::function<void(const Out&)> run;
+          };
+          const OctreeView view = tree.view();
+          const std::vector<CpuContender> cpu_contenders = {
+              {"ours (64-tree)",
+               [&](const Out& o) {
+                 cpu_for(n, OursKernel<kOurs>{view, cam, o});
+               }},
+              {"ours before (binary)",
+               [&](const Out& o) {
+                 cpu_for(n, OursKernel<kBinary>{view, cam, o});
+               }},
+              {"ours before (Revelles)",
+               [&](const Out& o) {
+                 cpu_for(n, OursKernel<kRevelles>{view, cam, o});
+               }},
+              {"NanoVDB HDDA",
+               [&](const Out& o) {
+                 cpu_for(n, NanoKernel<kHdda>{host_grid, bbox, cam, hd.root_min, inv_res, o});
+               }},
+              {"NanoVDB HDDA fused",
+               [&](const Out& o) {
+                 cpu_for(n, NanoKernel<kHddaFused>{host_grid, bbox, cam, hd.root_min, inv_res, o});
+               }},
+              {"NanoVDB DDA",
+               [&](const Out& o) {
+                 cpu_for(n, NanoKernel<kDda>{host_grid, bbox, cam, hd.root_min, inv_res, o});
+               }},
+              {"ours, root-cube clip",
+               [&](const Out& o) {
+                 cpu_for(n, OursKernel<kOursRootClip>{view, cam, o});
+               }},
+          };
           std::vector<Result> rs;
-          for (int who = 0; who < 5; ++who) {
+          for (const CpuContender& c : cpu_contenders) {
             Result res;
             res.count.resize(n);
             res.steps.resize(n);
@@ -312,26 +390,13 @@ int main(int argc, char** argv) {
             std::vector<double> secs;
             for (int rep = 0; rep <= cpu_repeats; ++rep) {
               const auto t0 = std::chrono::steady_clock::now();
-              if (who == 0)
-                cpu_for(n, OursKernel<kBricks>{tree.view(), cam, out});
-              else if (who == 1)
-                cpu_for(n, OursKernel<kRevelles>{tree.view(), cam, out});
-              else if (who == 2)
-                cpu_for(n, NanoKernel<kHdda>{host_grid, bbox, cam, hd.root_min, inv_res, out});
-              else if (who == 3)
-                cpu_for(n, NanoKernel<kDda>{host_grid, bbox, cam, hd.root_min, inv_res, out});
-              else
-                cpu_for(n, OursKernel<kBricksRootClip>{tree.view(), cam, out});
+              c.run(out);
               const double s =
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
               if (rep > 0) secs.push_back(s);  // the first is a warm-up
             }
             res.seconds = median(secs);
-            res.who = who == 0   ? "ours (bricks)"
-                      : who == 1 ? "ours before (Revelles)"
-                      : who == 2 ? "NanoVDB HDDA"
-                      : who == 3 ? "NanoVDB DDA"
-                                 : "ours, root-cube clip";
+            res.who = c.who;
             rs.push_back(std::move(res));
           }
           const char* label = threads == 1 ? "1 thread" : "all threads";
@@ -345,6 +410,12 @@ int main(int argc, char** argv) {
                                                      {"steps_per_ray", mean_of(r.steps)},
                                                      {"differ", differ(r.count, rs[0].count)}};
           }
+          // Ours against the fastest NanoVDB kernel, and against the binary traversal, this run.
+          const double best_nano = std::min({rs[3].seconds, rs[4].seconds, rs[5].seconds});
+          std::printf("CPU %-11s ours / fastest NanoVDB %.2fx; 64-tree / binary %.2fx\n", label,
+                      best_nano / rs[0].seconds, rs[1].seconds / rs[0].seconds);
+          jc[std::string(label) + ": ours / fastest NanoVDB"] = best_nano / rs[0].seconds;
+          jc[std::string(label) + ": 64-tree / binary"] = rs[1].seconds / rs[0].seconds;
         }
         jv["cpu"] = jc;
       }
@@ -361,12 +432,13 @@ int main(int argc, char** argv) {
       const nanovdb::FloatGrid* dev_grid =
           reinterpret_cast<const nanovdb::FloatGrid*>(d_grid.get());
       DeviceBuffer<OctreeNode> d_nodes;
-      DeviceBuffer<OctreeBrick> d_bricks;
+      DeviceBuffer<OctreeBrick> d_bricks, d_upper;
       DeviceBuffer<OctreeNode> d_all_nodes;
       d_nodes.upload(tree.nodes.data(), tree.brick_base, "nodes");
       d_bricks.upload(tree.bricks.data(), tree.bricks.size(), "bricks");
+      if (!tree.upper64.empty()) d_upper.upload(tree.upper64.data(), tree.upper64.size(), "upper");
       d_all_nodes.upload(tree.nodes.data(), tree.nodes.size(), "all nodes");
-      const OctreeView dview{hd, d_nodes.get(), d_bricks.get(), tree.brick_base};
+      const OctreeView dview{hd, d_nodes.get(), d_bricks.get(), tree.brick_base, d_upper.get()};
       const OctreeView dview_all{hd, d_all_nodes.get(), nullptr, 0};
       const CameraFrame cam = camera_for(spec.w, spec.h);
       const uint32_t n = uint32_t(spec.w) * uint32_t(spec.h);
@@ -377,52 +449,47 @@ int main(int argc, char** argv) {
       cudaEvent_t e0, e1;
       CUDA_CHECK(cudaEventCreate(&e0));
       CUDA_CHECK(cudaEventCreate(&e1));
-      // Each contender: its name and its launch (row-major pixels, or 8 x 4 tiles a warp).
+      // Each contender: its name, whether it is NanoVDB's, and its launch (row-major pixels, or
+      // 8 x 4 tiles a warp). The first is the renderers' traversal (the reference of the counts).
       const uint32_t n_tiled = launch_size(uint32_t(spec.w), uint32_t(spec.h), true);
-      const NanoKernel<kHdda> hdda{dev_grid, bbox, cam, hd.root_min, inv_res, out};
-      const NanoKernel<kDda> dda{dev_grid, bbox, cam, hd.root_min, inv_res, out};
-      const NanoKernel<kHdda, true> hdda_t{dev_grid, bbox, cam, hd.root_min, inv_res, out};
-      const NanoKernel<kDda, true> dda_t{dev_grid, bbox, cam, hd.root_min, inv_res, out};
       struct Contender {
         const char* who;
+        bool nano;
         std::function<void(int)> launch;
       };
+      auto ours = [&](auto kernel, bool tiled, const char* what) {
+        return [=](int b) { cuda_parallel_for(tiled ? n_tiled : n, kernel, b, nullptr, what); };
+      };
       const std::vector<Contender> contenders = {
-          {"ours (bricks)",  // the renderers' traversal: the leaf-box clip
-           [&](int b) {
-             cuda_parallel_for(n, OursKernel<kBricks>{dview, cam, out}, b, nullptr, "ours");
-           }},
-          {"ours before (Revelles)",
-           [&](int b) {
-             cuda_parallel_for(n, OursKernel<kRevelles>{dview_all, cam, out}, b, nullptr,
-                               "revelles");
-           }},
-          {"NanoVDB HDDA", [&](int b) { cuda_parallel_for(n, hdda, b, nullptr, "hdda"); }},
-          {"NanoVDB DDA", [&](int b) { cuda_parallel_for(n, dda, b, nullptr, "dda"); }},
-          {"ours, set-up inlined",
-           [&](int b) {
-             cuda_parallel_for(n, OursKernel<kBricksInlineSetup>{dview, cam, out}, b, nullptr,
-                               "ours inline");
-           }},
-          {"ours, root-cube clip",  // as before issue 19
-           [&](int b) {
-             cuda_parallel_for(n, OursKernel<kBricksRootClip>{dview, cam, out}, b, nullptr,
-                               "ours root clip");
-           }},
-          {"ours, 8x4 tiles",  // what the renderers' kernels do now
-           [&](int b) {
-             cuda_parallel_for(n_tiled, OursKernel<kBricks, true>{dview, cam, out}, b, nullptr,
-                               "ours tiles");
-           }},
-          {"ours, root clip + tiles",
-           [&](int b) {
-             cuda_parallel_for(n_tiled, OursKernel<kBricksRootClip, true>{dview, cam, out}, b,
-                               nullptr, "ours root clip tiles");
-           }},
-          {"NanoVDB HDDA, 8x4 tiles",
-           [&](int b) { cuda_parallel_for(n_tiled, hdda_t, b, nullptr, "hdda tiles"); }},
-          {"NanoVDB DDA, 8x4 tiles",
-           [&](int b) { cuda_parallel_for(n_tiled, dda_t, b, nullptr, "dda tiles"); }},
+          {"ours (64-tree), 8x4 tiles", false,
+           ours(OursKernel<kOurs, true>{dview, cam, out}, true, "ours tiles")},
+          {"ours (64-tree), rows", false, ours(OursKernel<kOurs>{dview, cam, out}, false, "ours")},
+          {"ours, set-up inlined, tiles", false,
+           ours(OursKernel<kOursInlineSetup, true>{dview, cam, out}, true, "ours inline")},
+          {"ours, root-cube clip, tiles", false,
+           ours(OursKernel<kOursRootClip, true>{dview, cam, out}, true, "ours root clip")},
+          {"before: binary, tiles", false,
+           ours(OursKernel<kBinary, true>{dview, cam, out}, true, "binary tiles")},
+          {"before: binary, rows", false,
+           ours(OursKernel<kBinary>{dview, cam, out}, false, "binary")},
+          {"before: Revelles", false,
+           ours(OursKernel<kRevelles>{dview_all, cam, out}, false, "revelles")},
+          {"NanoVDB HDDA", true,
+           ours(NanoKernel<kHdda>{dev_grid, bbox, cam, hd.root_min, inv_res, out}, false, "hdda")},
+          {"NanoVDB HDDA, tiles", true,
+           ours(NanoKernel<kHdda, true>{dev_grid, bbox, cam, hd.root_min, inv_res, out}, true,
+                "hdda tiles")},
+          {"NanoVDB HDDA fused", true,
+           ours(NanoKernel<kHddaFused>{dev_grid, bbox, cam, hd.root_min, inv_res, out}, false,
+                "hdda fused")},
+          {"NanoVDB HDDA fused, tiles", true,
+           ours(NanoKernel<kHddaFused, true>{dev_grid, bbox, cam, hd.root_min, inv_res, out}, true,
+                "hdda fused tiles")},
+          {"NanoVDB DDA", true,
+           ours(NanoKernel<kDda>{dev_grid, bbox, cam, hd.root_min, inv_res, out}, false, "dda")},
+          {"NanoVDB DDA, tiles", true,
+           ours(NanoKernel<kDda, true>{dev_grid, bbox, cam, hd.root_min, inv_res, out}, true,
+                "dda tiles")},
       };
       std::vector<Result> rs;
       for (const Contender& c : contenders) {
@@ -457,13 +524,13 @@ int main(int argc, char** argv) {
       }
       // The CPU reference of ours at this size, for the bit-identity check.
       std::vector<uint32_t> cpu_count(n), cpu_steps(n);
-      cpu_for(n, OursKernel<kBricks>{tree.view(), cam, Out{cpu_count.data(), cpu_steps.data()}});
+      cpu_for(n, OursKernel<kOurs>{tree.view(), cam, Out{cpu_count.data(), cpu_steps.data()}});
       json jg = json::object();
       std::printf("GPU %s, median of %d launches, best block of 64/128/256:\n", prop.name,
                   launches);
       for (const Result& r : rs) {
         std::printf(
-            "  %-24s %7.3f G rays/s (block %3d, %8.1f us)  steps/ray %5.2f  mean count %.3f  "
+            "  %-28s %7.3f G rays/s (block %3d, %8.1f us)  steps/ray %5.2f  mean count %.3f  "
             "pixels differing from ours %zu\n",
             r.who.c_str(), n / r.seconds * 1e-9, r.block, r.seconds * 1e6, mean_of(r.steps),
             mean_of(r.count), differ(r.count, rs[0].count));
@@ -473,23 +540,29 @@ int main(int argc, char** argv) {
                      {"mean_count", mean_of(r.count)},
                      {"differ", differ(r.count, rs[0].count)}};
       }
+      // The fastest of ours and of NanoVDB's, and the 64-tree against the binary traversal.
+      size_t best_ours = 0, best_nano = 0;
+      bool any_nano = false;
+      for (size_t i = 0; i < rs.size(); ++i) {
+        if (contenders[i].nano) {
+          if (!any_nano || rs[i].seconds < rs[best_nano].seconds) best_nano = i;
+          any_nano = true;
+        } else if (i < 4 && rs[i].seconds < rs[best_ours].seconds) {
+          best_ours = i;  // the 64-tree's variants only
+        }
+      }
+      const double vs_nano = rs[best_nano].seconds / rs[best_ours].seconds;
+      const double vs_binary = rs[4].seconds / rs[0].seconds;
       std::printf(
-          "  ours / NanoVDB HDDA: %.2fx; ours GPU counts equal to ours CPU: %s (steps too: %s)\n",
-          rs[2].seconds / rs[0].seconds, differ(cpu_count, rs[0].count) == 0 ? "yes" : "NO",
+          "  fastest ours (%s) / fastest NanoVDB (%s): %.2fx; 64-tree / binary (both tiled): "
+          "%.2fx; ours GPU counts equal to ours CPU: %s (steps too: %s)\n",
+          rs[best_ours].who.c_str(), rs[best_nano].who.c_str(), vs_nano, vs_binary,
+          differ(cpu_count, rs[0].count) == 0 ? "yes" : "NO",
           differ(cpu_steps, rs[0].steps) == 0 ? "yes" : "NO");
-      std::printf(
-          "  gains, same run: leaf-box clip %.2fx, 8x4 tiles %.2fx, both %.2fx (ours, against the "
-          "root clip in rows); tiles %.2fx (HDDA); best ours / best HDDA %.2fx\n",
-          rs[5].seconds / rs[0].seconds, rs[0].seconds / rs[6].seconds,
-          rs[5].seconds / rs[6].seconds, rs[2].seconds / rs[8].seconds,
-          std::min(rs[2].seconds, rs[8].seconds) /
-              std::min(
-                  {rs[0].seconds, rs[4].seconds, rs[5].seconds, rs[6].seconds, rs[7].seconds}));
-      jg["ratio_vs_hdda"] = rs[2].seconds / rs[0].seconds;
-      jg["gain_leaf_box_clip"] = rs[5].seconds / rs[0].seconds;
-      jg["gain_tiles"] = rs[0].seconds / rs[6].seconds;
-      jg["gain_clip_and_tiles"] = rs[5].seconds / rs[6].seconds;
-      jg["gain_tiles_hdda"] = rs[2].seconds / rs[8].seconds;
+      jg["ours_vs_fastest_nanovdb"] = vs_nano;
+      jg["fastest_ours"] = rs[best_ours].who;
+      jg["fastest_nanovdb"] = rs[best_nano].who;
+      jg["tree64_vs_binary"] = vs_binary;
       jg["gpu_equals_cpu"] = differ(cpu_count, rs[0].count) == 0;
       jg["device"] = prop.name;
       jv["gpu"] = jg;

@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "octree/octree.h"
+#include "octree/tree64.h"
 
 namespace oc {
 
@@ -32,6 +33,7 @@ void build_bricks(Octree& tree) {
   }
   if (depth >= 2 && size_t(tree.brick_base) + tree.bricks.size() > tree.nodes.size())
     throw std::logic_error("build_bricks: the bricks are not the nodes of level depth-2");
+  build_upper64(tree);
 }
 
 }  // namespace oc

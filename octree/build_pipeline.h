@@ -38,6 +38,7 @@
 #include "mesh/mesh.h"
 #include "octree/build.h"
 #include "octree/build_kernels.h"
+#include "octree/tree64.h"
 
 namespace oc {
 
@@ -148,7 +149,9 @@ struct PipelineOctree {
   typename Exec::template Buffer<OctreeNode> nodes;     // header.node_count
   typename Exec::template Buffer<uint64_t> leaf_codes;  // header.leaf_count
   typename Exec::template Buffer<OctreeBrick> bricks;   // brick_count
-  typename Exec::template Buffer<uint8_t> coverage;     // leaf_count, or empty
+  typename Exec::template Buffer<OctreeBrick> upper64;  // upper64_count (octree/tree64.h)
+  uint32_t upper64_count = 0;
+  typename Exec::template Buffer<uint8_t> coverage;  // leaf_count, or empty
   bool has_coverage = false;
 
   PipelineOctree() = default;
@@ -171,10 +174,14 @@ struct PipelineOctree {
     nodes.swap(o.nodes);
     leaf_codes.swap(o.leaf_codes);
     bricks.swap(o.bricks);
+    upper64.swap(o.upper64);
+    std::swap(upper64_count, o.upper64_count);
     coverage.swap(o.coverage);
   }
 
-  OctreeView view() const { return OctreeView{header, nodes.get(), bricks.get(), brick_base}; }
+  OctreeView view() const {
+    return OctreeView{header, nodes.get(), bricks.get(), brick_base, upper64.get()};
+  }
 };
 
 namespace pipeline_detail {
@@ -421,6 +428,20 @@ PipelineOctree<Exec> build_octree_pipeline(Exec& ex, const PipelineMesh<Exec>& m
   ex.for_each(out.brick_count, BrickKernel{out.leaf_codes.get(), brick_first.get(), bricks.get()},
               "bricks");
   brick_first.release();
+  {  // The 64-tree's levels above the bricks, from the binary nodes (octree/tree64.h).
+    const std::vector<uint64_t> counts(count.begin(), count.end());
+    uint32_t total64 = 0;
+    const std::vector<Upper64Level> levels64 =
+        upper64_levels(depth, offset, counts, out.brick_base, total64);
+    BudgetBuffer<Exec, OctreeBrick> upper(budget);
+    if (total64 > 0) {
+      upper.allocate(total64, "the 64-tree's upper levels");
+      for (const Upper64Level& L : levels64)
+        ex.for_each(L.count, Upper64Kernel{nodes.get(), L, upper.get()}, "64-tree level");
+    }
+    out.upper64_count = total64;
+    upper.take(out.upper64);
+  }
   throw_if_cancelled(opt);
   report(opt.coverage ? 0.7f : 1.0f);
 
@@ -468,9 +489,11 @@ Octree download_octree(Exec& ex, const PipelineOctree<Exec>& t) {
   o.nodes.resize(t.header.node_count);
   o.leaf_codes.resize(t.header.leaf_count);
   o.bricks.resize(t.brick_count);
+  o.upper64.resize(t.upper64_count);
   ex.download(t.nodes, o.nodes.data(), o.nodes.size());
   ex.download(t.leaf_codes, o.leaf_codes.data(), o.leaf_codes.size());
   ex.download(t.bricks, o.bricks.data(), o.bricks.size());
+  if (t.upper64_count > 0) ex.download(t.upper64, o.upper64.data(), o.upper64.size());
   if (t.has_coverage) {
     o.coverage.resize(t.header.leaf_count);
     ex.download(t.coverage, o.coverage.data(), o.coverage.size());

@@ -66,14 +66,17 @@ struct OctreeHeader {
   CellBox leaf_box{};
 };
 
-// What the traversal reads: the header plus a pointer to the node array, which lives in host
-// memory for the CPU backend and in device memory for the CUDA backend.
-// The traversal reads the nodes of levels 0 .. depth-3 (the first brick_base nodes) and the bricks.
+// What the traversal reads: the header plus pointers to its arrays, which live in host memory for
+// the CPU backend and in device memory for the CUDA backend. The traversal (octree/traversal.h)
+// reads the 64-tree: upper64 and the bricks (octree/tree64.h). The binary traversal kept for
+// comparison (octree/traversal_binary.h) reads the binary nodes of levels 0 .. depth-3 (the first
+// brick_base nodes) and the bricks; the renderers leave `nodes` null.
 struct OctreeView {
   OctreeHeader header;
   const OctreeNode* nodes = nullptr;
   const OctreeBrick* bricks = nullptr;
-  uint32_t brick_base = 0;  // node index of brick 0 (the first node at level depth-2)
+  uint32_t brick_base = 0;               // node index of brick 0 (the first node at level depth-2)
+  const OctreeBrick* upper64 = nullptr;  // the 64-tree's levels above the bricks
 };
 
 // A built octree's arrays by pointer, in one memory (host, or device where the GPU build left
@@ -87,6 +90,8 @@ struct OctreeArrays {
   double scale = 1.0;
   const OctreeNode* nodes = nullptr;     // header.node_count
   const OctreeBrick* bricks = nullptr;   // brick_count
+  const OctreeBrick* upper64 = nullptr;  // upper64_count (octree/tree64.h)
+  uint32_t upper64_count = 0;
   const uint64_t* leaf_codes = nullptr;  // header.leaf_count
   const uint8_t* coverage = nullptr;     // header.leaf_count, or null when not built
   uint64_t peak_bytes = 0;               // the build's peak memory (budget accounting)
@@ -99,6 +104,7 @@ struct Octree {
   std::vector<OctreeNode> nodes;     // host memory, uploaded to the device in one copy
   std::vector<uint64_t> leaf_codes;  // Morton code of each leaf (leaf i), cell coordinates
   std::vector<OctreeBrick> bricks;   // from nodes and leaf codes by build_bricks()
+  std::vector<OctreeBrick> upper64;  // the 64-tree above the bricks (octree/tree64.h)
   // Fraction of leaf i inside the mesh's solid, coverage[i] / 255 (leaf order, as leaf_codes),
   // from 4 x 4 x 4 sub-cell inside tests (oc::leaf_coverage, octree/build.h, states the exact
   // rule). Host memory, its own array beside the 8-byte nodes (which stay as they are); empty
@@ -113,21 +119,21 @@ struct Octree {
   // this pointer), or null: a CUDA renderer copies them within the device instead of uploading.
   std::shared_ptr<const OctreeArrays> device;
 
-  OctreeView view() const { return OctreeView{header, nodes.data(), bricks.data(), brick_base}; }
+  OctreeView view() const {
+    return OctreeView{header, nodes.data(), bricks.data(), brick_base, upper64.data()};
+  }
   size_t bytes() const { return nodes.size() * sizeof(OctreeNode); }           // the node array
   size_t coverage_bytes() const { return coverage.size() * sizeof(uint8_t); }  // 0 when not built
-  // What the traversal reads (and the renderers upload): nodes above the bricks, and the bricks.
-  size_t traversal_bytes() const {
-    return size_t(brick_base) * sizeof(OctreeNode) + bricks.size() * sizeof(OctreeBrick);
-  }
+  // What the traversal reads (and the renderers upload): the 64-tree, upper levels and bricks.
+  size_t traversal_bytes() const { return (upper64.size() + bricks.size()) * sizeof(OctreeBrick); }
   // World-space box of leaf i.
   void leaf_box(uint32_t leaf, Vec3d& lo, Vec3d& hi) const;
   // The box of all leaf cells (an empty box, lo = hi = 0, when there are none).
   CellBox leaf_cells_box() const;
 };
 
-// Fills tree.bricks and tree.brick_base from tree.leaf_codes and tree.header (build_octree calls
-// it).
+// Fills tree.bricks and tree.brick_base from tree.leaf_codes and tree.header, then tree.upper64
+// from tree.nodes (build_octree calls it).
 void build_bricks(Octree& tree);
 
 const char* fill_name(Fill f);

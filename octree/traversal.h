@@ -1,6 +1,7 @@
-// Octree traversal: a parametric (Revelles-style) descent through the 8-byte nodes to bricks of
-// 4 x 4 x 4 leaves (a 64-bit occupancy mask, octree/octree.h), one digital differential
-// analyser per level stepping on integer cell coordinates, a short stack of node indices.
+// Octree traversal: a parametric (Revelles-style) walk of the 64-tree (octree/tree64.h): nodes
+// of 4 x 4 x 4 cells at every level, the bottom level the bricks of 4 x 4 x 4 leaves (a 64-bit
+// occupancy mask, octree/octree.h), one digital differential analyser stepping on integer cell
+// coordinates at the current level, the path's ancestors kept whole in a stack by level.
 // Reference: J. Revelles, C. Urena, M. Lastra, "An Efficient Parametric Algorithm for Octree
 // Traversal", Journal of WSCG 8(2), 212-219, WSCG 2000, Plzen, ISBN 80-7082-612-6,
 // http://wscg.zcu.cz/wscg2000/Papers_2000/X31.pdf (docs/method.md, reference [1]).
@@ -39,6 +40,7 @@
 #include "base/vec3.h"
 #include "octree/morton.h"
 #include "octree/octree.h"
+#include "octree/tree64.h"
 
 namespace oc {
 
@@ -221,6 +223,7 @@ OC_HD OC_INLINE RaySetup setup_ray(const OctreeHeader& h, const RayType& ray, fl
                                    float tmax) {
   RaySetup su{};
   su.hit = false;
+#pragma unroll
   for (int k = 0; k < 3; ++k) {
     su.cell[k] = 0;
     su.step[k] = 0;
@@ -234,9 +237,11 @@ OC_HD OC_INLINE RaySetup setup_ray(const OctreeHeader& h, const RayType& ray, fl
   // The clip box, cells [box_lo, box_hi) per axis.
   const CellBox& lb = h.leaf_box;
   bool use_box = ClipToLeafBox;
+#pragma unroll
   for (int k = 0; k < 3; ++k)
     use_box = use_box && lb.lo[k] < lb.hi[k] && double(lb.hi[k]) <= n_cells;
   double box_lo[3], box_hi[3];
+#pragma unroll
   for (int k = 0; k < 3; ++k) {
     box_lo[k] = use_box ? double(lb.lo[k]) : 0.0;
     box_hi[k] = use_box ? double(lb.hi[k]) : n_cells;
@@ -246,6 +251,7 @@ OC_HD OC_INLINE RaySetup setup_ray(const OctreeHeader& h, const RayType& ray, fl
   double o[3], ol[3], dl[3];
   double dmax = 0.0;
   bool ok = true;
+#pragma unroll
   for (int k = 0; k < 3; ++k) {
     o[k] = double(ray.o[k]);
     const double dk = double(ray.d[k]);
@@ -266,11 +272,13 @@ OC_HD OC_INLINE RaySetup setup_ray(const OctreeHeader& h, const RayType& ray, fl
   const double to_local = pow2(e2), to_world = pow2(-e2);
   double dn[3];
   uint32_t parallel = 0;
+#pragma unroll
   for (int k = 0; k < 3; ++k) {
     dn[k] = dl[k] * to_world;  // exact (power of two) unless it underflows, then parallel anyway
     if (fabs(dn[k]) < 7.888609052210118e-31 /* 2^-100 */) parallel |= 1u << k;
   }
   // Parallel axes: the cell from the double origin, exactly.
+#pragma unroll
   for (int k = 0; k < 3; ++k) {
     if (!(parallel >> k & 1u)) continue;
     const bool down = dn[k] < 0.0;  // a drifting (tiny, not zero) component below the plane
@@ -280,6 +288,7 @@ OC_HD OC_INLINE RaySetup setup_ray(const OctreeHeader& h, const RayType& ray, fl
   }
   // Root interval, local t.
   double t_enter = -INFINITY, t_exit = INFINITY, inv_dn[3];
+#pragma unroll
   for (int k = 0; k < 3; ++k) {
     inv_dn[k] = 0.0;
     if (parallel >> k & 1u) continue;
@@ -298,6 +307,7 @@ OC_HD OC_INLINE RaySetup setup_ray(const OctreeHeader& h, const RayType& ray, fl
   const double t_start = t_enter > lo ? t_enter : lo;
   const double t_end = t_exit < hi ? t_exit : hi;
   if (!(t_start < t_end)) return su;
+#pragma unroll
   for (int k = 0; k < 3; ++k) {
     su.step[k] = 0;
     su.of[k] = 0.0f;
@@ -337,10 +347,47 @@ __noinline__
   return setup_ray<RayType, ClipToLeafBox>(h, ray, tmin, tmax);
 }
 
+// The cell's 6-bit Morton index within its node, for cells of edge 2^sh leaves.
+OC_HD OC_INLINE uint32_t cell_bit(const uint32_t c[3], uint32_t sh) {
+  return brick_bit(c[0] >> sh, c[1] >> sh, c[2] >> sh);
+}
+
+// Index of the highest set bit of x != 0.
+OC_HD OC_INLINE uint32_t high_bit(uint32_t x) {
+#if OC_ON_DEVICE
+  return 31u - uint32_t(__clz(x));
+#else
+  return 31u - uint32_t(__builtin_clz(x));
+#endif
+}
+
+// A node of the 64-tree at level l: bricks for level 0, else the upper levels (octree/tree64.h).
+OC_HD OC_INLINE OctreeBrick load_node64(const OctreeView& tree, uint32_t l, uint32_t index) {
+  return load_brick((l == 0 ? tree.bricks : tree.upper64) + index);
+}
+
 // Visits, front to back, every leaf whose open segment overlaps [tmin, tmax) (world t), as
 // visit(leaf_index, t_enter, t_exit, cell) -> bool (false stops), cell = the leaf's integer
 // coordinates (uint32_t[3], leaf units from the root's minimum corner). Device- and
-// host-callable; no recursion; the stack (node indices) lives in registers / local memory.
+// host-callable; no recursion.
+//
+// The walk is over the 64-tree (octree/tree64.h): at every level a cell of edge 4^l leaves in a
+// node of 4 x 4 x 4 cells. One loop, each iteration one of: visit the current leaf; descend into
+// the current occupied cell (its sub-cell per axis from the three inner planes' parameters
+// against the current t, no branches); or step across the nearest exit plane (the axis chosen by
+// compares, its operands selected, the same code for every level and axis). A step that leaves
+// the current node finds the lowest common ancestor of the old and new cell from the highest
+// changed bit of the stepped coordinate (one instruction), and re-seats the new cell from there
+// by child-mask tests only: where every node down to the current level exists (a move between
+// sibling bricks, the common case) the fine state is kept, with no plane tests and no iteration
+// of its own; else the walk goes on at the first empty cell's level. The ancestors on the path
+// are kept whole (mask and first child) in a stack indexed by level, so an ascent reads no
+// global memory.
+//
+// The leaves visited and their parameters are those of a plain leaf-by-leaf walk of the merged
+// plane crossings (each plane's t from tplane, ties crossed together before any visit), so they
+// equal the binary traversal's (octree/traversal_binary.h) on every ray; the tests check both
+// against each other and against the exact oracle.
 // OutlineSetup: the set-up as a call (the default: fewer registers in kernels that inline several
 // traversals, the path tracer's) or inlined (measured for the primary-ray benchmark).
 // ClipToLeafBox: the ray clipped to the header's leaf box (setup_ray) or, false, to the root cube
@@ -350,153 +397,166 @@ OC_HD inline TraversalResult traverse(const OctreeView& tree, const RayType& ray
                                       float tmax, Visitor& visit) {
   TraversalResult res{true, 0};
   const OctreeHeader& h = tree.header;
-  const uint32_t depth = h.depth;
   const RaySetup su = OutlineSetup ? setup_ray_outlined<RayType, ClipToLeafBox>(h, ray, tmin, tmax)
                                    : setup_ray<RayType, ClipToLeafBox>(h, ray, tmin, tmax);
   if (!su.hit) return res;
-  uint32_t cell[3] = {su.cell[0], su.cell[1], su.cell[2]};
+  const uint32_t cell[3] = {su.cell[0], su.cell[1], su.cell[2]};
   const float of[3] = {su.of[0], su.of[1], su.of[2]};
   const float inv[3] = {su.inv[0], su.inv[1], su.inv[2]};
   const int32_t step[3] = {su.step[0], su.step[1], su.step[2]};
   const float t_end_f = su.t_end, t_start_f = su.t_start, to_world_f = su.to_world;
   auto world_t = [&](float t) { return mul_rn(add_rn(t, t_start_f), to_world_f); };
-  auto tplane = [&](int k, uint32_t p) { return mul_rn(sub_rn(float(p), of[k]), inv[k]); };
+  // A plane's parameter from its index P held as a float (exact: P < 2^24), so the loop converts
+  // no integers: the same value as tplane(k, P) = (float(P) - of) / d of the set-up's convention.
+  auto tplane_f = [&](int k, float pf) { return mul_rn(sub_rn(pf, of[k]), inv[k]); };
 
-  // ---- descent to the deepest node containing the start point ------------------------------
-  const uint32_t brick_level = depth >= 2 ? depth - 2 : 0;
-  uint32_t stack[kMaxOctreeDepth];
-  uint32_t level = 0, node = 0;
-  OctreeNode nd{0, 0, {0, 0, 0}};
-  OctreeBrick br{0, 0, 0};
-  if (brick_level == 0)
-    br = load_brick(tree.bricks);
-  else
-    nd = load_node(tree.nodes);
-  uint32_t sh = 0;  // log2 of the current cell's edge, leaves
-  for (;;) {
-    if (level == brick_level) {
-      sh = 0;
-      break;
-    }
-    sh = depth - level - 1;
-    const uint32_t bit =
-        (cell[0] >> sh & 1u) | (cell[1] >> sh & 1u) << 1 | (cell[2] >> sh & 1u) << 2;
-    if (!(nd.child_mask >> bit & 1u)) break;
-    const uint32_t index = nd.first_child + popcount_mask8(nd.child_mask & ((1u << bit) - 1u));
-    stack[level++] = node;
-    if (level == brick_level) {
-      node = index - tree.brick_base;
-      br = load_brick(tree.bricks + node);
-    } else {
-      node = index;
-      nd = load_node(tree.nodes + index);
-    }
+  // ---- descent from the root to the deepest node containing the start cell ----------------
+  // No stack: the current node, its parent and the root are held in registers; an ancestor
+  // further up is found again from the root along the cell's path (integer child-mask tests and
+  // loads of the few upper nodes, which stay in cache), which a step needs only when it leaves
+  // the parent's node too.
+  const uint32_t top = levels64(h.depth) - 1;  // the root's level
+  const OctreeBrick root = load_node64(tree, top, 0);
+  uint32_t l = top;
+  OctreeBrick nd = root;     // the current node (level l)
+  OctreeBrick par{0, 0, 0};  // its parent (level l + 1), when l < top
+  while (l > 0) {
+    const uint32_t bit = cell_bit(cell, 2u * l);
+    if (!(nd.mask >> bit & 1ull)) break;
+    const uint32_t index = nd.first_leaf + popcount64(nd.mask & ((1ull << bit) - 1ull));
+    par = nd;
+    --l;
+    nd = load_node64(tree, l, index);
   }
+  uint32_t sh = 2u * l;  // log2 of the current cell's edge, leaves
   uint32_t cur[3];
-  float tx[3];
-  for (int k = 0; k < 3; ++k) {
-    cur[k] = cell[k] >> sh << sh;
-    tx[k] = step[k] == 0 ? oc_inf() : tplane(k, cur[k] + (step[k] > 0 ? 1u << sh : 0u));
-  }
+  float pl[3], tx[3];  // per axis: the current cell's exit plane (index as a float) and its t
+  // Every axis at the current level from the cell coordinates (the one place with conversions).
+  auto seat_all = [&]() {
+    const uint32_t size = 1u << sh;
+#pragma unroll
+    for (int k = 0; k < 3; ++k) {
+      pl[k] = float(step[k] > 0 ? cur[k] + size : cur[k]);
+      tx[k] = step[k] == 0 ? oc_inf() : tplane_f(k, pl[k]);
+    }
+  };
+#pragma unroll
+  for (int k = 0; k < 3; ++k) cur[k] = cell[k] >> sh << sh;
+  seat_all();
+  uint32_t bit = cell_bit(cur, sh);  // the current cell's bit in nd
   float t_cur = 0.0f;
 
-  // ---- one loop: visit or descend, else step (ascending out of finished nodes) -------------
   for (;;) {
     ++res.steps;
     const float t_out = min_nn(tx[0], min_nn(tx[1], tx[2]));
-    if (t_out > t_cur) {
-      if (level == brick_level) {
-        const uint32_t bit = brick_bit(cur[0], cur[1], cur[2]);
-        if (br.mask >> bit & 1ull) {
-          const uint32_t leaf = br.first_leaf + popcount64(br.mask & ((1ull << bit) - 1ull));
-          if (!visit(leaf, world_t(t_cur), world_t(min_nn(t_out, t_end_f)), cur)) {
-            res.completed = false;
-            return res;
-          }
+    if (t_out > t_cur && (nd.mask >> bit & 1ull)) {
+      const uint32_t index = nd.first_leaf + popcount64(nd.mask & ((1ull << bit) - 1ull));
+      if (l == 0) {
+        if (!visit(index, world_t(t_cur), world_t(min_nn(t_out, t_end_f)), cur)) {
+          res.completed = false;
+          return res;
         }
-      } else {
-        const uint32_t bit =
-            (cur[0] >> sh & 1u) | (cur[1] >> sh & 1u) << 1 | (cur[2] >> sh & 1u) << 2;
-        if (nd.child_mask >> bit & 1u) {  // descend into the cell's node
-          const uint32_t index =
-              nd.first_child + popcount_mask8(nd.child_mask & ((1u << bit) - 1u));
-          stack[level++] = node;
-          const uint32_t size = 1u << sh;  // the cell's edge, which the child node covers
-          uint32_t sub;                    // log2 of the child cells' edge
-          if (level == brick_level) {
-            node = index - tree.brick_base;
-            br = load_brick(tree.bricks + node);
-            sub = 0;
-          } else {
-            node = index;
-            nd = load_node(tree.nodes + index);
-            sub = sh - 1;
+      } else {  // descend: the sub-cell from the inner planes crossed by t_cur
+        par = nd;
+        --l;
+        nd = load_node64(tree, l, index);
+        sh -= 2u;
+        const uint32_t s = 1u << sh;
+        const float fs = float(s);
+#pragma unroll
+        for (int k = 0; k < 3; ++k) {
+          if (step[k] == 0) {
+            cur[k] = cell[k] >> sh << sh;
+            continue;
           }
-          for (int k = 0; k < 3; ++k) {
-            if (step[k] == 0) {
-              cur[k] = cell[k] >> sub << sub;
-              continue;
-            }
-            const uint32_t b = cur[k];
-            // Sub-cells of edge 2^sub in [b, b + size): count the inner planes already crossed.
-            uint32_t j;
-            if (size >> sub == 2u) {
-              j = (tplane(k, b + (1u << sub)) <= t_cur) ? 1u : 0u;
-              if (step[k] < 0) j = 1u - j;
-            } else {  // a brick: 4 leaves along the axis, planes b+1, b+2, b+3
-              const bool c2 = tplane(k, b + 2u) <= t_cur;
-              uint32_t crossed;
-              if (c2)
-                crossed = 2u + (tplane(k, step[k] > 0 ? b + 3u : b + 1u) <= t_cur ? 1u : 0u);
-              else
-                crossed = tplane(k, step[k] > 0 ? b + 1u : b + 3u) <= t_cur ? 1u : 0u;
-              j = step[k] > 0 ? crossed : 3u - crossed;
-            }
-            cur[k] = b + (j << sub);
-            tx[k] = tplane(k, cur[k] + (step[k] > 0 ? 1u << sub : 0u));
-          }
-          sh = sub;
-          continue;
+          const float fb = float(cur[k]);  // the cell's low plane; the inner ones fb + i fs
+          const float f1 = add_rn(fb, fs), f2 = add_rn(f1, fs), f3 = add_rn(f2, fs);
+          const uint32_t crossed = uint32_t(tplane_f(k, f1) <= t_cur) +
+                                   uint32_t(tplane_f(k, f2) <= t_cur) +
+                                   uint32_t(tplane_f(k, f3) <= t_cur);
+          const uint32_t jk = step[k] > 0 ? crossed : 3u - crossed;
+          cur[k] += jk << sh;
+          // The exit plane: the sub-cell's top (step > 0) or bottom, one of fb .. fb + 4 fs.
+          const uint32_t e = step[k] > 0 ? jk + 1u : jk;
+          pl[k] = e == 0 ? fb : (e == 1 ? f1 : (e == 2 ? f2 : (e == 3 ? f3 : add_rn(f3, fs))));
+          tx[k] = tplane_f(k, pl[k]);
         }
+        bit = cell_bit(cur, sh);
+        continue;
       }
     }
-    // Step to the next cell across the nearest exit plane. The axis is a compile-time index in
-    // each branch, so the state stays in registers on the GPU (no dynamically indexed arrays).
+    // Step across the nearest exit plane (ties: x, then y, then z).
     if (t_out >= t_end_f) return res;
     t_cur = t_out;
-    auto advance = [&](auto axis) -> bool {  // false: the ray left the root
-      constexpr int K = decltype(axis)::value;
-      uint32_t node_mask = level == brick_level ? ~3u : ~((2u << sh) - 1u);  // cells of this node
-      uint32_t next = cur[K] + uint32_t(step[K]) * (1u << sh);
-      if (((next ^ cur[K]) & node_mask) == 0u) {
-        cur[K] = next;
-        tx[K] = tplane(K, next + (step[K] > 0 ? 1u << sh : 0u));
-        return true;
+    const int a = (tx[0] <= tx[1] && tx[0] <= tx[2]) ? 0 : (tx[1] <= tx[2] ? 1 : 2);
+    const uint32_t ca = a == 0 ? cur[0] : (a == 1 ? cur[1] : cur[2]);
+    const int32_t sa = a == 0 ? step[0] : (a == 1 ? step[1] : step[2]);
+    const uint32_t next = ca + uint32_t(sa) * (1u << sh);
+    const uint32_t m = high_bit(next ^ ca) >> 1;  // the lowest level whose node holds both
+    if (m > top) return res;                      // left the root
+    uint32_t j = l;
+    if (m > l) {  // re-seat from the common ancestor, down along the new cell's path
+      uint32_t nc[3] = {cur[0], cur[1], cur[2]};
+#pragma unroll
+      for (int k = 0; k < 3; ++k)
+        if (k == a) nc[k] = next;
+      // The ancestor at level m: the parent, else found again from the root (the path above m
+      // is the old cell's, which the new one shares).
+      OctreeBrick p = m == l + 1 ? par : root;
+      j = m == l + 1 ? m : top;
+      OctreeBrick above = par;  // p's parent, once known
+      bool have_above = false;
+      while (j > m) {
+        const uint32_t b = cell_bit(nc, 2u * j);
+        const uint32_t index = p.first_leaf + popcount64(p.mask & ((1ull << b) - 1ull));
+        above = p;
+        have_above = true;
+        --j;
+        p = load_node64(tree, j, index);
       }
-      // Left the node: up until the step stays inside an ancestor.
-      for (;;) {
-        if (level == 0) return false;
-        node = stack[--level];
-        nd = load_node(tree.nodes + node);
-        sh = depth - level - 1;
-        for (int a = 0; a < 3; ++a) cur[a] = cur[a] >> sh << sh;
-        node_mask = ~((2u << sh) - 1u);
-        next = cur[K] + uint32_t(step[K]) * (1u << sh);
-        if (((next ^ cur[K]) & node_mask) == 0u) break;
+      // Down from m along the new cell's path while the cells are occupied, to level l at most.
+      while (j > l) {
+        const uint32_t b = cell_bit(nc, 2u * j);
+        if (!(p.mask >> b & 1ull)) break;
+        const uint32_t index = p.first_leaf + popcount64(p.mask & ((1ull << b) - 1ull));
+        above = p;
+        have_above = true;
+        --j;
+        p = load_node64(tree, j, index);
       }
-      cur[K] = next;
-      for (int a = 0; a < 3; ++a)
-        if (step[a] != 0) tx[a] = tplane(a, cur[a] + (step[a] > 0 ? 1u << sh : 0u));
-      return true;
-    };
-    bool inside;
-    if (tx[0] <= tx[1] && tx[0] <= tx[2])
-      inside = advance(AxisIndex<0>{});
-    else if (tx[1] <= tx[2])
-      inside = advance(AxisIndex<1>{});
-    else
-      inside = advance(AxisIndex<2>{});
-    if (!inside) return res;
+      // The parent of where the walk stopped: the last node passed, else (stopped at the parent
+      // itself) the grandparent, found from the root.
+      if (have_above) {
+        par = above;
+      } else if (j < top) {
+        OctreeBrick q = root;
+        for (uint32_t i = top; i > j + 1; --i) {
+          const uint32_t b = cell_bit(nc, 2u * i);
+          q = load_node64(tree, i - 1, q.first_leaf + popcount64(q.mask & ((1ull << b) - 1ull)));
+        }
+        par = q;
+      }
+      nd = p;
+    }
+    const uint32_t size = 1u << sh;
+    if (j == l) {  // the same level: only the stepped axis changes, its plane one cell on
+      const uint32_t local = next >> sh & 3u;
+      bit = (bit & ~(9u << a)) | (local & 1u) << a | (local & 2u) << (a + 2);
+#pragma unroll
+      for (int k = 0; k < 3; ++k)
+        if (k == a) {
+          cur[k] = next;
+          pl[k] = add_rn(pl[k], sa > 0 ? float(size) : -float(size));
+          tx[k] = tplane_f(k, pl[k]);
+        }
+    } else {  // the first empty cell on the path, at level j: every axis at its size
+      l = j;
+      sh = 2u * j;
+#pragma unroll
+      for (int k = 0; k < 3; ++k) cur[k] = (k == a ? next : cur[k]) >> sh << sh;
+      seat_all();
+      bit = cell_bit(cur, sh);
+    }
   }
 }
 

@@ -111,12 +111,12 @@ class BackendRenderer final : public Renderer {
         return;
       }
     }
-    typename Device::template Buffer<OctreeNode> nodes;
+    typename Device::template Buffer<OctreeBrick> nodes;
     typename Device::template Buffer<OctreeBrick> bricks;
     typename Device::template Buffer<uint64_t> leaf_codes;
-    // The traversal reads the nodes above the bricks and the bricks (octree/octree.h).
-    const std::vector<OctreeNode> upper(tree.nodes.begin(), tree.nodes.begin() + tree.brick_base);
-    dev_.upload(nodes, upper, "the octree's node array");
+    // The traversal reads the 64-tree: its levels above the bricks and the bricks
+    // (octree/tree64.h).
+    if (!tree.upper64.empty()) dev_.upload(nodes, tree.upper64, "the octree's upper levels");
     dev_.upload(bricks, tree.bricks, "the octree's bricks");
     // Leaf codes give the light cache its leaf centres (8 bytes a leaf, one copy).
     dev_.upload(leaf_codes, tree.leaf_codes, "the leaf codes");
@@ -142,11 +142,12 @@ class BackendRenderer final : public Renderer {
       (void)tree;
       return false;
     } else {
-      typename Device::template Buffer<OctreeNode> nodes;
+      typename Device::template Buffer<OctreeBrick> nodes;
       typename Device::template Buffer<OctreeBrick> bricks;
       typename Device::template Buffer<uint64_t> leaf_codes;
       typename Device::template Buffer<uint8_t> coverage;
-      dev_.copy_within(nodes, tree.nodes, tree.brick_base, "the octree's node array");
+      if (tree.upper64_count > 0)
+        dev_.copy_within(nodes, tree.upper64, tree.upper64_count, "the octree's upper levels");
       dev_.copy_within(bricks, tree.bricks, tree.brick_count, "the octree's bricks");
       dev_.copy_within(leaf_codes, tree.leaf_codes, tree.header.leaf_count, "the leaf codes");
       if (tree.coverage)
@@ -281,7 +282,7 @@ class BackendRenderer final : public Renderer {
   }
   uint32_t pixels() const { return uint32_t(film_.pixels()); }
   RenderParams params() {
-    const OctreeView view{header_, nodes_.get(), bricks_.get(), brick_base_};
+    const OctreeView view{header_, nullptr, bricks_.get(), brick_base_, nodes_.get()};
     return make_render_params(view, cache_valid_ ? cache_.get() : nullptr,
                               have_coverage_ ? coverage_.get() : nullptr, scene_, camera_, frame_);
   }
@@ -306,7 +307,7 @@ class BackendRenderer final : public Renderer {
 
   Device dev_;  // before film_, which keeps a reference to it
   FilmType film_;
-  typename Device::template Buffer<OctreeNode> nodes_;
+  typename Device::template Buffer<OctreeBrick> nodes_;  // the 64-tree's upper levels
   typename Device::template Buffer<OctreeBrick> bricks_;
   uint32_t brick_base_ = 0;
   typename Device::template Buffer<uint64_t> leaf_codes_;

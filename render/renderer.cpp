@@ -28,8 +28,8 @@ BackendMemory backend_memory(const Octree& tree, const Scene& scene, const Frame
   const uint64_t codes = on_device ? tree.header.leaf_count : tree.leaf_codes.size();
   const uint64_t coverage =
       on_device ? (tree.device->coverage ? tree.header.leaf_count : 0) : tree.coverage.size();
-  m.octree = uint64_t(tree.brick_base) * sizeof(OctreeNode) + bricks * sizeof(OctreeBrick) +
-             codes * sizeof(uint64_t) + coverage;
+  const uint64_t upper = on_device ? tree.device->upper64_count : tree.upper64.size();
+  m.octree = (upper + bricks) * sizeof(OctreeBrick) + codes * sizeof(uint64_t) + coverage;
   const uint64_t pixels = uint64_t(frame.width) * uint64_t(frame.band_rows());
   m.film = pixels * (kFilmSlots * sizeof(double) + 4u);
   if (frame.aov == Aov::Beauty && reads_light_cache(scene))

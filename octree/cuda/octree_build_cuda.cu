@@ -127,6 +127,8 @@ const DeviceOctreeArrays& CudaOctreeBuilder::build(const BuildOptions& options, 
   a.scale = m.tree.scale;
   a.nodes = m.tree.nodes.get();
   a.bricks = m.tree.bricks.get();
+  a.upper64 = m.tree.upper64.get();
+  a.upper64_count = m.tree.upper64_count;
   a.leaf_codes = m.tree.leaf_codes.get();
   a.coverage = m.tree.has_coverage ? m.tree.coverage.get() : nullptr;
   a.peak_bytes = m.tree.peak_bytes;

@@ -42,13 +42,14 @@ void trace_rays(const Octree& tree, const std::vector<RayType>& rays,
                 std::vector<uint32_t>& steps) {
   OC_CHECK_EQ(rays.size(), tmin.size());
   OC_CHECK_EQ(rays.size(), tmax.size());
-  DeviceBuffer<OctreeNode> d_nodes;
+  DeviceBuffer<OctreeBrick> d_upper;
   DeviceBuffer<OctreeBrick> d_bricks;
   DeviceBuffer<RayType> d_rays;
   DeviceBuffer<float> d_tmin, d_tmax;
   DeviceBuffer<TraceHit> d_hits;
   DeviceBuffer<uint32_t> d_counts, d_steps;
-  d_nodes.upload(tree.nodes.data(), tree.brick_base, "octree nodes");
+  if (!tree.upper64.empty())
+    d_upper.upload(tree.upper64.data(), tree.upper64.size(), "the octree's upper levels");
   d_bricks.upload(tree.bricks.data(), tree.bricks.size(), "octree bricks");
   d_rays.upload(rays.data(), rays.size(), "rays");
   d_tmin.upload(tmin.data(), tmin.size(), "tmin");
@@ -56,14 +57,15 @@ void trace_rays(const Octree& tree, const std::vector<RayType>& rays,
   d_hits.resize(rays.size() * max_hits, "hits");
   d_counts.resize(rays.size(), "counts");
   d_steps.resize(rays.size(), "steps");
-  TraceKernel<RayType> k{OctreeView{tree.header, d_nodes.get(), d_bricks.get(), tree.brick_base},
-                         d_rays.get(),
-                         d_tmin.get(),
-                         d_tmax.get(),
-                         max_hits,
-                         d_hits.get(),
-                         d_counts.get(),
-                         d_steps.get()};
+  TraceKernel<RayType> k{
+      OctreeView{tree.header, nullptr, d_bricks.get(), tree.brick_base, d_upper.get()},
+      d_rays.get(),
+      d_tmin.get(),
+      d_tmax.get(),
+      max_hits,
+      d_hits.get(),
+      d_counts.get(),
+      d_steps.get()};
   cuda_parallel_for(uint32_t(rays.size()), k, 128, nullptr, "trace rays");
   CUDA_CHECK(cudaDeviceSynchronize());
   hits.resize(rays.size() * max_hits);

@@ -15,6 +15,9 @@
 #   8. oc_trav_bench: the traversal against NanoVDB on the three views (issue 19's figures)
 #   9. the bunny and the bundled cloud at 1920x1080 with the CLI: samples a second, this build
 #      against itself with row-order pixels and against the base build of step 7
+#   f. oc_figures --figure8 --throughput (the report's figure 8 and the 1 spp passes; a reference
+#      of FIG8_REF_SPP, default 4096, spp: enough for the times, the relMSE column is the CPU's)
+#   q. (instead of 1) the quick check: the GPU suite and one memcheck and racecheck render
 #   here:  scripts/device/stage.sh build
 #   there: scripts/device/gpu-proof.sh [BIN_DIR, default .device] [STEPS, default 1234]
 set -uo pipefail
@@ -50,6 +53,20 @@ nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.sm,clocks.max.sm 
 case $steps in *1*)
   OUT="$logs/check" run_step gpu-check "${CHECK_LIMIT:-380}" scripts/device/gpu-check.sh "$bin"
   grep -E "^(PASS|FAIL|SKIP) " "$logs/gpu-check.log" | sed 's/^/    check: /' >"$logs/check-summary.txt"
+  ;;
+esac
+case $steps in *q*)
+  run_step gpu-tests 240 env OCTOCLOUD_TEST_DATA="$PWD/tests/data" "$bin/oc_gpu_tests"
+  grep -E "^\[  (PASSED|FAILED) |^\[  FAILED  \]" "$logs/gpu-tests.log" | sed 's/^/    gpu-tests: /' >"$logs/check-summary.txt"
+  san=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null || true)
+  if [ -n "$san" ]; then
+    run_step memcheck 60 "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render --backend cuda \
+      --size 64x48 --spp 4 --out "$logs/memcheck.png"
+    run_step memcheck-physical 60 "$san" --tool memcheck --error-exitcode 3 "$bin/octocloud" render \
+      --backend cuda --scene assets/scenes/bunny-cloud.json --res 0.04 --size 64x48 --spp 4 --out "$logs/memcheck-phys.png"
+    run_step racecheck 60 "$san" --tool racecheck --error-exitcode 3 "$bin/octocloud" render --backend cuda \
+      --size 32x24 --spp 2 --out "$logs/racecheck.png"
+  fi
   ;;
 esac
 case $steps in *7*)
@@ -104,6 +121,12 @@ case $steps in *6*)
 esac
 case $steps in *8*)
   run_step trav-bench 150 "$bin/oc_trav_bench" --json "$logs/trav.json"
+  ;;
+esac
+case $steps in *f*)
+  mkdir -p "$logs/figures"
+  run_step figure8 200 "$bin/oc_figures" --backend cuda --figure8 --throughput --ref-spp "${FIG8_REF_SPP:-4096}" \
+    --spp-list 10,100,1000 --out-dir "$logs/figures"
   ;;
 esac
 case $steps in *9*)

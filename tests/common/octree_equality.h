@@ -151,7 +151,7 @@ inline std::vector<BuildCase> build_cases(bool large) {
 }
 
 // Every byte the renderer, the wireframe and the exports read: header, node array, leaf codes,
-// bricks and their base, coverage.
+// bricks and their base, the 64-tree's upper levels, coverage.
 // memcmp of n bytes; none (and no pointer read, an empty vector's data() may be null) for n = 0.
 inline int compare_bytes(const void* a, const void* b, size_t n) {
   return n == 0 ? 0 : std::memcmp(a, b, n);
@@ -185,6 +185,10 @@ inline void expect_identical(const Octree& ref, const Octree& got, const std::st
   EXPECT_EQ(0, compare_bytes(ref.bricks.data(), got.bricks.data(),
                              ref.bricks.size() * sizeof(OctreeBrick)))
       << name << ": bricks";
+  ASSERT_EQ(ref.upper64.size(), got.upper64.size()) << name;
+  EXPECT_EQ(0, compare_bytes(ref.upper64.data(), got.upper64.data(),
+                             ref.upper64.size() * sizeof(OctreeBrick)))
+      << name << ": the 64-tree's upper levels";
   size_t coverage_diffs = 0;
   for (size_t i = 0; i < ref.coverage.size(); ++i)
     coverage_diffs += ref.coverage[i] != got.coverage[i];

@@ -32,12 +32,13 @@ struct SampleValuesKernel {
 
 void OC_SAMPLE_VALUES_FN(const Octree& tree, RenderParams params, uint32_t first, uint32_t samples,
                          bool looped, std::vector<float>& out) {
-  // What the traversal reads, as the renderer uploads it: the nodes above the bricks, the bricks.
-  DeviceBuffer<OctreeNode> nodes;
+  // What the traversal reads, as the renderer uploads it: the 64-tree's upper levels and the
+  // bricks (octree/tree64.h).
+  DeviceBuffer<OctreeBrick> upper;
   DeviceBuffer<OctreeBrick> bricks;
-  nodes.upload(tree.nodes.data(), tree.brick_base, "octree nodes");
+  if (!tree.upper64.empty()) upper.upload(tree.upper64.data(), tree.upper64.size(), "upper levels");
   bricks.upload(tree.bricks.data(), tree.bricks.size(), "octree bricks");
-  params.tree = OctreeView{tree.header, nodes.get(), bricks.get(), tree.brick_base};
+  params.tree = OctreeView{tree.header, nullptr, bricks.get(), tree.brick_base, upper.get()};
   params.light_cache = nullptr;
   const uint32_t pixels = uint32_t(params.camera.width) * uint32_t(params.camera.height);
   DeviceBuffer<float> d_out;
