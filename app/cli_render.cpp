@@ -18,6 +18,7 @@
 #include "app/cli.h"
 #include "app/frame_pattern.h"
 #include "app/image_io.h"
+#include "app/noise_estimate.h"
 #include "app/progress.h"
 #include "app/render_part.h"
 #include "app/render_plan.h"
@@ -245,6 +246,7 @@ int run_render(const RenderFlags& f) {
   double seconds = 0;
   std::string out = job.out;  // the image being rendered (a turntable's current frame)
   int frame_index = 0;
+  NoiseEstimate noise;  // the current frame's error from its own noise (app/noise_estimate.h)
   auto write_outputs = [&](bool interrupted, bool checkpoint) {
     // The image, its part description and the stats land together or not at all.
     OutputGroup outputs;
@@ -288,6 +290,10 @@ int run_render(const RenderFlags& f) {
       s["checkpoint"] = checkpoint;
       s["render_seconds"] = seconds;
       s["samples_per_second"] = sps;
+      // The error estimated from the image's own noise (app/noise_estimate.h), null before two
+      // snapshots.
+      s["relmse_estimate"] = noise.relmse() >= 0.0 ? nlohmann::json(noise.relmse()) : nullptr;
+      s["relmse_estimate_spp"] = noise.relmse_spp();
       s["dropped_samples"] = renderer->film().dropped_samples();
       s["light_estimator"] = enum_name(kEstimatorNames, job.scene.estimator);
       s["light_estimator_reason"] = estimator_reason;
@@ -351,21 +357,40 @@ int run_render(const RenderFlags& f) {
                               : std::string("render"));
     const auto t0 = std::chrono::steady_clock::now();
     auto last_checkpoint = t0;
+    noise = NoiseEstimate();
+    std::vector<float> noise_rgb;
+    double noise_seconds = 0;  // the estimate's image copies, left out of the render time
+    auto observe_noise = [&](uint32_t done) {
+      const auto n0 = std::chrono::steady_clock::now();
+      renderer->film().read_mean(noise_rgb);
+      noise.observe(done, noise_rgb);
+      noise_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - n0).count();
+    };
     while (renderer->samples_done() < spp_todo && g_signals.load() == 0) {
       renderer->render_pass(std::min(per_pass, spp_todo - renderer->samples_done()));
-      bar.update(renderer->samples_done(), spp_todo);
+      const uint32_t done = renderer->samples_done();
+      if (noise.wants(done)) observe_noise(done);  // a host copy at about 1, 2, 4, ... spp
       const auto now = std::chrono::steady_clock::now();
+      if (bar.enabled())
+        bar.set_note(progress_note(done, spp_todo, pixels,
+                                   std::chrono::duration<double>(now - t0).count() - noise_seconds,
+                                   noise));
+      bar.update(done, spp_todo);
       if (job.checkpoint_seconds > 0 && renderer->samples_done() < spp_todo &&
           g_signals.load() == 0 &&
           std::chrono::duration<double>(now - last_checkpoint).count() >= job.checkpoint_seconds) {
-        seconds = std::chrono::duration<double>(now - t0).count();
+        seconds = std::chrono::duration<double>(now - t0).count() - noise_seconds;
         write_outputs(false, true);
         std::cerr << (bar.enabled() ? "\n" : "") << "checkpoint: " << renderer->samples_done()
                   << " spp written to " << printable_path(out) << "\n";
         last_checkpoint = std::chrono::steady_clock::now();
       }
     }
-    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() -
+              noise_seconds;
+    // The estimate at the final spp too (after the timing).
+    if (renderer->samples_done() > noise.relmse_spp() && renderer->samples_done() > 0)
+      observe_noise(renderer->samples_done());
     bar.finish();
     // A signal during the last pass interrupts nothing: the render is complete.
     interrupted = g_signals.load() > 0 && renderer->samples_done() < spp_todo;
@@ -385,7 +410,11 @@ int run_render(const RenderFlags& f) {
                 << ")";
     std::cerr << (interrupted ? " (interrupted; " + std::to_string(spp_todo) + " asked)"
                               : std::string())
-              << " in " << seconds << " s (" << sps / 1e6 << " M samples/s)\n";
+              << " in " << seconds << " s (" << sps / 1e6 << " M samples/s)";
+    if (noise.relmse() >= 0.0)
+      std::cerr << ", estimated relMSE " << noise.relmse() << " at " << noise.relmse_spp()
+                << " spp (from the image's own noise)";
+    std::cerr << "\n";
   } else {
     const double all =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();

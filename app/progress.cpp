@@ -20,9 +20,9 @@ void ProgressBar::update(double done, double total) {
   const double f = total > 0 ? done / total : 1.0;
   const int width = 30, filled = int(f * width + 0.5);
   const double secs = std::chrono::duration<double>(now - start_).count();
-  std::fprintf(stderr, "\r%s [%.*s%*s] %3d%% %.0f/%.0f %.1f s", label_.c_str(), filled,
+  std::fprintf(stderr, "\r%s [%.*s%*s] %3d%% %.0f/%.0f %.1f s%s%s\033[K", label_.c_str(), filled,
                "##############################", width - filled, "", int(f * 100 + 0.5), done,
-               total, secs);
+               total, secs, note_.empty() ? "" : "  ", note_.c_str());
   std::fflush(stderr);
 }
 

@@ -61,8 +61,17 @@ struct CountOnly {
 
 // kOurs: the renderers' traversal (the 64-tree, clipped to the header's leaf box); kBinary: the
 // binary traversal it replaced (issue 19), same clip; kOursRootClip: the 64-tree clipped to the
-// root cube; kOursInlineSetup: the set-up inlined instead of called.
-enum OursVariant { kOurs = 0, kRevelles = 1, kOursInlineSetup = 2, kOursRootClip = 3, kBinary = 4 };
+// root cube; kOursOutlinedSetup: the set-up called instead of inlined (as the physical medium's
+// kernel does).
+// kSetupOnly: the set-up alone (inlined), no loop: what a ray costs before its first step.
+enum OursVariant {
+  kOurs = 0,
+  kRevelles = 1,
+  kOursOutlinedSetup = 2,
+  kOursRootClip = 3,
+  kBinary = 4,
+  kSetupOnly = 5
+};
 
 // The pixel of launch index i: row-major (a warp is a 32 x 1 strip), or in the renderer's 8 x 4
 // tiles (render/pixel_tiles.h). False: the tiled launch's padding.
@@ -91,13 +100,17 @@ struct OursKernel {
     TraversalResult r;
     if (Variant == kOurs)
       r = traverse(tree, ray, 0.0f, oc_inf(), v);
-    else if (Variant == kOursInlineSetup)
-      r = traverse<Ray, CountOnly, false>(tree, ray, 0.0f, oc_inf(), v);
+    else if (Variant == kOursOutlinedSetup)
+      r = traverse<Ray, CountOnly, true>(tree, ray, 0.0f, oc_inf(), v);
     else if (Variant == kOursRootClip)
       r = traverse<Ray, CountOnly, true, false>(tree, ray, 0.0f, oc_inf(), v);
     else if (Variant == kBinary)
       r = traverse_binary(tree, ray, 0.0f, oc_inf(), v);
-    else
+    else if (Variant == kSetupOnly) {
+      const RaySetup su = setup_ray<Ray, true>(tree.header, ray, 0.0f, oc_inf());
+      r = TraversalResult{true, 0};
+      v.n = su.hit ? su.cell[0] + su.cell[1] + su.cell[2] + uint32_t(su.t_end > 1.0f) : 0u;
+    } else
       r = traverse_revelles(tree, ray, 0.0f, oc_inf(), v);
     const uint32_t pixel = y * uint32_t(cam.width) + x;
     out.count[pixel] = v.n;
@@ -464,14 +477,16 @@ int main(int argc, char** argv) {
           {"ours (64-tree), 8x4 tiles", false,
            ours(OursKernel<kOurs, true>{dview, cam, out}, true, "ours tiles")},
           {"ours (64-tree), rows", false, ours(OursKernel<kOurs>{dview, cam, out}, false, "ours")},
-          {"ours, set-up inlined, tiles", false,
-           ours(OursKernel<kOursInlineSetup, true>{dview, cam, out}, true, "ours inline")},
+          {"ours, set-up called, tiles", false,
+           ours(OursKernel<kOursOutlinedSetup, true>{dview, cam, out}, true, "ours outlined")},
           {"ours, root-cube clip, tiles", false,
            ours(OursKernel<kOursRootClip, true>{dview, cam, out}, true, "ours root clip")},
           {"before: binary, tiles", false,
            ours(OursKernel<kBinary, true>{dview, cam, out}, true, "binary tiles")},
           {"before: binary, rows", false,
            ours(OursKernel<kBinary>{dview, cam, out}, false, "binary")},
+          {"set-up only (no loop), tiles", false,
+           ours(OursKernel<kSetupOnly, true>{dview, cam, out}, true, "set-up only")},
           {"before: Revelles", false,
            ours(OursKernel<kRevelles>{dview_all, cam, out}, false, "revelles")},
           {"NanoVDB HDDA", true,

@@ -347,9 +347,14 @@ __noinline__
   return setup_ray<RayType, ClipToLeafBox>(h, ray, tmin, tmax);
 }
 
-// The cell's 6-bit Morton index within its node, for cells of edge 2^sh leaves.
+// Two bits v = b1 b0 spread to bit 0 and bit 3 (b0 | b1 << 3): (v * 5) & 9 for v < 4.
+OC_HD OC_INLINE uint32_t spread2(uint32_t v) {
+  return ((v & 3u) * 5u) & 9u;
+}
+// The cell's 6-bit Morton index within its node, for cells of edge 2^sh leaves (brick_bit of
+// the coordinates >> sh, in fewer operations).
 OC_HD OC_INLINE uint32_t cell_bit(const uint32_t c[3], uint32_t sh) {
-  return brick_bit(c[0] >> sh, c[1] >> sh, c[2] >> sh);
+  return spread2(c[0] >> sh) | spread2(c[1] >> sh) << 1 | spread2(c[2] >> sh) << 2;
 }
 
 // Index of the highest set bit of x != 0.
@@ -388,11 +393,12 @@ OC_HD OC_INLINE OctreeBrick load_node64(const OctreeView& tree, uint32_t l, uint
 // plane crossings (each plane's t from tplane, ties crossed together before any visit), so they
 // equal the binary traversal's (octree/traversal_binary.h) on every ray; the tests check both
 // against each other and against the exact oracle.
-// OutlineSetup: the set-up as a call (the default: fewer registers in kernels that inline several
-// traversals, the path tracer's) or inlined (measured for the primary-ray benchmark).
+// OutlineSetup: the set-up inlined (the default: 1.23-1.40x for the report model's kernels on an
+// H100, BENCHMARKS.md) or as a call (the physical medium's kernel, which inlines several
+// traversals and runs 7% slower with the set-up inlined, its registers already under the cap).
 // ClipToLeafBox: the ray clipped to the header's leaf box (setup_ray) or, false, to the root cube
 // (for the benchmark's before-and-after and the exactness tests).
-template <class RayType, class Visitor, bool OutlineSetup = true, bool ClipToLeafBox = true>
+template <class RayType, class Visitor, bool OutlineSetup = false, bool ClipToLeafBox = true>
 OC_HD inline TraversalResult traverse(const OctreeView& tree, const RayType& ray, float tmin,
                                       float tmax, Visitor& visit) {
   TraversalResult res{true, 0};
@@ -431,13 +437,16 @@ OC_HD inline TraversalResult traverse(const OctreeView& tree, const RayType& ray
   uint32_t sh = 2u * l;  // log2 of the current cell's edge, leaves
   uint32_t cur[3];
   float pl[3], tx[3];  // per axis: the current cell's exit plane (index as a float) and its t
+  float dpl[3];        // per axis: the step of the exit plane, +-(cell edge) as a float
   // Every axis at the current level from the cell coordinates (the one place with conversions).
   auto seat_all = [&]() {
     const uint32_t size = 1u << sh;
+    const float fsize = float(size);
 #pragma unroll
     for (int k = 0; k < 3; ++k) {
       pl[k] = float(step[k] > 0 ? cur[k] + size : cur[k]);
       tx[k] = step[k] == 0 ? oc_inf() : tplane_f(k, pl[k]);
+      dpl[k] = step[k] > 0 ? fsize : -fsize;
     }
   };
 #pragma unroll
@@ -480,6 +489,7 @@ OC_HD inline TraversalResult traverse(const OctreeView& tree, const RayType& ray
           const uint32_t e = step[k] > 0 ? jk + 1u : jk;
           pl[k] = e == 0 ? fb : (e == 1 ? f1 : (e == 2 ? f2 : (e == 3 ? f3 : add_rn(f3, fs))));
           tx[k] = tplane_f(k, pl[k]);
+          dpl[k] = step[k] > 0 ? fs : -fs;
         }
         bit = cell_bit(cur, sh);
         continue;
@@ -501,34 +511,35 @@ OC_HD inline TraversalResult traverse(const OctreeView& tree, const RayType& ray
       for (int k = 0; k < 3; ++k)
         if (k == a) nc[k] = next;
       // The ancestor at level m: the parent, else found again from the root (the path above m
-      // is the old cell's, which the new one shares).
-      OctreeBrick p = m == l + 1 ? par : root;
-      j = m == l + 1 ? m : top;
-      OctreeBrick above = par;  // p's parent, once known
-      bool have_above = false;
-      while (j > m) {
-        const uint32_t b = cell_bit(nc, 2u * j);
-        const uint32_t index = p.first_leaf + popcount64(p.mask & ((1ull << b) - 1ull));
-        above = p;
-        have_above = true;
-        --j;
-        p = load_node64(tree, j, index);
+      // is the old cell's, which the new one shares). The walk writes nd and par in place.
+      bool moved = false;  // par already holds the parent of nd
+      if (m == l + 1) {
+        nd = par;
+        j = m;
+      } else {
+        nd = root;
+        j = top;
+        while (j > m) {
+          const uint32_t b = cell_bit(nc, 2u * j);
+          const uint32_t index = nd.first_leaf + popcount64(nd.mask & ((1ull << b) - 1ull));
+          par = nd;
+          moved = true;
+          --j;
+          nd = load_node64(tree, j, index);
+        }
       }
       // Down from m along the new cell's path while the cells are occupied, to level l at most.
       while (j > l) {
         const uint32_t b = cell_bit(nc, 2u * j);
-        if (!(p.mask >> b & 1ull)) break;
-        const uint32_t index = p.first_leaf + popcount64(p.mask & ((1ull << b) - 1ull));
-        above = p;
-        have_above = true;
+        if (!(nd.mask >> b & 1ull)) break;
+        const uint32_t index = nd.first_leaf + popcount64(nd.mask & ((1ull << b) - 1ull));
+        par = nd;
+        moved = true;
         --j;
-        p = load_node64(tree, j, index);
+        nd = load_node64(tree, j, index);
       }
-      // The parent of where the walk stopped: the last node passed, else (stopped at the parent
-      // itself) the grandparent, found from the root.
-      if (have_above) {
-        par = above;
-      } else if (j < top) {
+      // Stopped at the parent itself: its own parent, found from the root.
+      if (!moved && j < top) {
         OctreeBrick q = root;
         for (uint32_t i = top; i > j + 1; --i) {
           const uint32_t b = cell_bit(nc, 2u * i);
@@ -536,17 +547,15 @@ OC_HD inline TraversalResult traverse(const OctreeView& tree, const RayType& ray
         }
         par = q;
       }
-      nd = p;
     }
-    const uint32_t size = 1u << sh;
     if (j == l) {  // the same level: only the stepped axis changes, its plane one cell on
       const uint32_t local = next >> sh & 3u;
-      bit = (bit & ~(9u << a)) | (local & 1u) << a | (local & 2u) << (a + 2);
+      bit = (bit & ~(9u << a)) | spread2(local) << a;
 #pragma unroll
       for (int k = 0; k < 3; ++k)
         if (k == a) {
           cur[k] = next;
-          pl[k] = add_rn(pl[k], sa > 0 ? float(size) : -float(size));
+          pl[k] = add_rn(pl[k], dpl[k]);
           tx[k] = tplane_f(k, pl[k]);
         }
     } else {  // the first empty cell on the path, at level j: every axis at its size

@@ -104,10 +104,19 @@ OC_HD OC_INLINE LeafExtinction leaf_extinction(const RenderParams& p) {
 // p.scene.model.
 // cutoff (the opacity model only): a transmittance under it counts as 0, as under the scene's
 // threshold, so that the traversal stops there (the light cache's, render/light_cache_method.h).
+// path_rng (the physical medium only): the path's random stream, from which a shadow ray's
+// Russian roulette (Scene::shadow_roulette, render/medium.h) seeds a stream of its own without
+// advancing it; null: no roulette.
+// The physical medium's traversals call the ray set-up out of line (octree/traversal.h,
+// OutlineSetup: its kernel holds several traversals and runs faster so, measured on an H100);
+// the opacity model's inline it.
+constexpr bool kOutlinePhysicalSetup = true;
+
 template <CloudModel M>
 OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, const Vec3& x,
                                                        const Vec3& y, uint32_t skip_leaf,
-                                                       float cutoff = 0.0f) {
+                                                       float cutoff = 0.0f,
+                                                       const Rng* path_rng = nullptr) {
   const Scene& s = p.scene;
   const Ray ray{x, y - x};
   if (s.sphere && hit_sphere(s, ray, kRayEpsilon, 1.0f) > 0.0f) return 0.0f;
@@ -115,8 +124,12 @@ OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, co
   if constexpr (M == CloudModel::Physical) {
     OpticalDepthVisitor v{RayChords(p.tree.header, ray), leaf_extinction(p), 0.0, 1.0,
                           tau_cutoff(s.threshold)};
-    traverse(p.tree, ray, 0.0f, 1.0f, v);
-    return v.tau < v.tau_stop ? transmittance_of(v.tau) : 0.0f;
+    if (path_rng && s.shadow_roulette > 0.0f) {
+      v.roulette_tau = double(s.shadow_roulette);
+      v.roulette = Rng{pcg_hash(path_rng->state ^ 0x68e31da4u)};
+    }
+    traverse<Ray, OpticalDepthVisitor, kOutlinePhysicalSetup>(p.tree, ray, 0.0f, 1.0f, v);
+    return v.transmittance();
   } else {
     TransmittanceVisitor v{1.0f - s.alpha, fmaxf(s.threshold, cutoff), skip_leaf};
     traverse(p.tree, ray, 0.0f, 1.0f, v);
@@ -244,7 +257,7 @@ OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_s
   const double tmax = double(t_surface);
   if (!(max_component(s.cloud_albedo) > 0.0f)) {  // albedo 0: nothing scatters, no sampling
     OpticalDepthVisitor v{chords, leaf_extinction(p), 0.0, tmax, tau_cutoff(s.threshold)};
-    traverse(p.tree, st.ray, 0.0f, t_surface, v);
+    traverse<Ray, OpticalDepthVisitor, kOutlinePhysicalSetup>(p.tree, st.ray, 0.0f, t_surface, v);
     const float tr = v.tau < v.tau_stop ? transmittance_of(v.tau) : 0.0f;
     // Emission sigma_a E along the chord, all absorbed: E (1 - T) (docs/method.md, section 8).
     if (max_component(s.emission) > 0.0f) st.radiance += st.beta * s.emission * (1.0f - tr);
@@ -253,7 +266,7 @@ OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_s
     return false;
   }
   FreeFlightVisitor v{chords, leaf_extinction(p), 0.0, tmax, sample_optical_depth(st.rng)};
-  traverse(p.tree, st.ray, 0.0f, t_surface, v);
+  traverse<Ray, FreeFlightVisitor, kOutlinePhysicalSetup>(p.tree, st.ray, 0.0f, t_surface, v);
   if (v.t_hit < 0.0) return false;
   // A collision at x: it scatters with probability albedo = sigma_s / sigma_t, carried as a weight.
   const Vec3 x = st.ray.o + st.ray.d * float(v.t_hit);
@@ -267,7 +280,7 @@ OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_s
     const Vec3 y = sample_light(s, st.rng);
     const Vec3 wi = y - x;
     const float d2 = dot(wi, wi);
-    const float tr = shadow_transmittance_for<CloudModel::Physical>(p, x, y, ~0u);
+    const float tr = shadow_transmittance_for<CloudModel::Physical>(p, x, y, ~0u, 0.0f, &st.rng);
     if (tr > 0.0f && d2 > 0.0f)
       st.radiance +=
           st.beta * s.light_intensity * (tr * hg_phase(dot(w, wi) * (1.0f / sqrtf(d2)), s.g) / d2);
@@ -340,7 +353,7 @@ OC_HD inline void path_step_for(const RenderParams& p, PathState& st) {
     const float d2 = dot(wi, wi);
     const float cos_l = dot(n, wi) * (1.0f / sqrtf(d2));
     if (cos_l > 0.0f) {
-      const float tr = shadow_transmittance_for<M>(p, x + n * kRayEpsilon, y, ~0u);
+      const float tr = shadow_transmittance_for<M>(p, x + n * kRayEpsilon, y, ~0u, 0.0f, &rng);
       st.radiance += beta * s.ground_albedo * s.light_intensity * (tr * cos_l / (kPi * d2));
     }
     if (last) return;

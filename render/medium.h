@@ -134,18 +134,49 @@ struct RayChords {
   }
 };
 
+// exp(-tau) as a float, 0 past the float range.
+OC_HD OC_INLINE float transmittance_of(double tau) {
+  return tau < 104.0 ? float(exp(-tau)) : 0.0f;
+}
+
 // Optical depth along [tmin, tmax] of a ray; stops once it passes tau_stop (where exp(-tau) has
 // no float value left, or the transmittance threshold).
+//
+// Russian roulette (roulette_tau > 0, a shadow ray's transmittance): the estimate is
+// exp(-tau) / P, P the product of the survival probabilities so far, tracked as paid = -ln P.
+// Once tau - paid passes roulette_tau (the estimate under exp(-roulette_tau)), the ray survives
+// with probability exp(-(tau - paid - roulette_tau)) and then pays that excess, so a survivor's
+// estimate is exp(-roulette_tau) again; a ray that does not survive reports 0. Each round keeps
+// the expectation (p * estimate / p), so the transmittance is unbiased; a ray deep in a thick
+// cloud stops after about one more unit of optical depth instead of walking to the light.
 struct OpticalDepthVisitor {
   RayChords chords;
   LeafExtinction sigma;
   double tmin, tmax, tau_stop;
   double tau = 0.0;
+  double roulette_tau = 0.0;  // 0: no roulette
+  Rng roulette{0};            // its own stream (the path's draws stay as they are)
+  double paid = 0.0;          // -ln of the survival probability so far
+  bool killed = false;        // lost a round: the estimate is 0
   OC_HD bool operator()(uint32_t leaf, float, float, const uint32_t* cell) {
     double t_in, t_out;
     chords.interval(cell, tmin, tmax, t_in, t_out);
     if (t_out > t_in) tau += sigma(leaf) * (t_out - t_in) * chords.length;
+    if (roulette_tau > 0.0) {
+      const double excess = tau - paid - roulette_tau;
+      if (excess > 0.0) {
+        if (!(double(roulette.uniform()) < exp(-excess))) {
+          killed = true;
+          return false;
+        }
+        paid += excess;
+      }
+    }
     return tau < tau_stop;
+  }
+  // The transmittance's estimate: exp(-tau) / P, 0 past the cutoff or for a ray that lost.
+  OC_HD float transmittance() const {
+    return killed || !(tau < tau_stop) ? 0.0f : transmittance_of(tau - paid);
   }
 };
 
@@ -172,11 +203,6 @@ struct FreeFlightVisitor {
     return false;
   }
 };
-
-// exp(-tau) as a float, 0 past the float range.
-OC_HD OC_INLINE float transmittance_of(double tau) {
-  return tau < 104.0 ? float(exp(-tau)) : 0.0f;
-}
 
 // The optical depth past which a transmittance counts as 0: where float has no value left, or
 // -ln(threshold) when the transmittance threshold is on.

@@ -78,6 +78,11 @@ struct Scene {
   float g = 0.0f;
   Density density = Density::Uniform;
   uint32_t max_volume_bounces = 1024;
+  // Shadow rays through the physical medium play Russian roulette once their optical depth, less
+  // what earlier rounds paid for, passes this (render/medium.h: survival exp(-excess), the
+  // survivor's weight raised to match, so the expectation is exact); 0 = off, every shadow ray
+  // walks to the light.
+  float shadow_roulette = 4.0f;
   // Radiance the physical medium emits where it absorbs (its emission per unit length is
   // sigma_a * emission, sigma_a = sigma_t (1 - albedo)): a glowing cloud; 0, the default, none.
   Vec3 emission{0.0f, 0.0f, 0.0f};

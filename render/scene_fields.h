@@ -75,6 +75,11 @@ constexpr Field<Scene> kSceneFields[] = {
   Field<Scene>("cloud.max_volume_bounces", &Scene::max_volume_bounces,
                "physical medium: scattering events per path")
       .in(1, kMaxVolumeBounces).ui(1.0f, 4096.0f, kFieldLogUi),
+  Field<Scene>("cloud.shadow_roulette", &Scene::shadow_roulette,
+               "physical medium: a shadow ray whose optical depth passes this plays Russian "
+               "roulette, weighted so the image is unchanged on average: faster in thick clouds, "
+               "a little noise where under exp(-depth) of the light passes (0 = off)")
+      .in(0, 100).ui(0.0f, 20.0f),
   Field<Scene>("cloud.emission", &Scene::emission,
                "physical medium: radiance it emits where it absorbs, a glowing cloud (0 = none)")
       .in(0, kUnbounded).with_unit("radiance").ui(0.0f, 100.0f),

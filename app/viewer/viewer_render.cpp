@@ -261,6 +261,19 @@ void ViewerRender::finish_pass() {
   samples_done_ = renderer_->samples_done();
   light_cache_seconds_ = renderer_->stats().light_cache_seconds;
   image_dirty_ = true;
+  // The error from the image's own noise (app/noise_estimate.h): a host copy of the mean at
+  // about 1, 2, 4, ... spp of one accumulation (a new one, or a smaller image while the camera
+  // moves, starts it again).
+  const uint64_t accumulation = uint64_t(applied_.frame.width) << 32 | applied_.frame.height;
+  if (samples_done_ < noise_spp_ || accumulation != noise_frame_) {
+    noise_ = NoiseEstimate();
+    noise_frame_ = accumulation;
+  }
+  noise_spp_ = samples_done_;
+  if (noise_.wants(samples_done_)) {
+    renderer_->film().read_mean(noise_rgb_);
+    noise_.observe(samples_done_, noise_rgb_);
+  }
 }
 
 void ViewerRender::tonemap_into_surface(float exposure) {
@@ -332,6 +345,8 @@ void ViewerRender::fill_panel(PanelInfo& p, int fw, int fh) const {
   p.pass_ms = last_pass_ms_;
   p.pass_running = pass_.valid();
   p.samples_per_second = scheduler_.samples_per_second();
+  // Only for the accumulation on screen (set_frame or a new cache restarts it at 0).
+  p.relmse_estimate = noise_spp_ <= samples_done_ ? noise_.relmse() : -1.0;
   p.light_cache_seconds = light_cache_seconds_;
   p.aov_range = aov_range_;
   p.aov_shown = aov_shown_ && image_ready_;

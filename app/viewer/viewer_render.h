@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/noise_estimate.h"
 #include "app/render_job.h"
 #include "app/viewer/display_surface.h"
 #include "app/viewer/image_pass.h"
@@ -149,6 +150,10 @@ class ViewerRender final : public OctreeSink {
   bool settle_ = false;       // settle(): finish the pass in flight, start none this update
   // Renderer figures read between passes (reading them during a pass would race).
   uint32_t samples_done_ = 0;
+  NoiseEstimate noise_;           // the accumulation's error from its own noise
+  uint32_t noise_spp_ = 0;        // samples_done_ at its last look
+  uint64_t noise_frame_ = 0;      // the image size it looked at
+  std::vector<float> noise_rgb_;  // host scratch
   double last_pass_ms_ = 0.0;
   double light_cache_seconds_ = 0.0;
 

@@ -30,6 +30,11 @@ std::string status_line(const PanelInfo& info, const ViewSettings& s) {
       std::snprintf(buf, sizeof(buf), " | about %.1f h to %u spp", left / 3600.0, s.target_spp);
     line += buf;
   }
+  // The error the image has now, estimated from its own noise: when to stop.
+  if (info.relmse_estimate >= 0.0) {
+    std::snprintf(buf, sizeof(buf), " | est. relMSE %.1e", info.relmse_estimate);
+    line += buf;
+  }
   if (info.building) {
     const int pct = int(std::lround(100.0 * double(info.build_progress)));
     std::snprintf(buf, sizeof(buf), " | %s %d%%",

@@ -11,7 +11,7 @@
 namespace oc {
 
 // e.g. "12 / 64 spp | frame 31 ms, pass 28 ms | 1.25 M samples/s | about 16 s to 64 spp |
-// building octree 40%".
+// est. relMSE 2.3e-03 | building octree 40%".
 std::string status_line(const PanelInfo& info, const ViewSettings& settings);
 
 }  // namespace oc

@@ -17,6 +17,8 @@
 #      against itself with row-order pixels and against the base build of step 7
 #   f. oc_figures --figure8 --throughput (the report's figure 8 and the 1 spp passes; a reference
 #      of FIG8_REF_SPP, default 4096, spp: enough for the times, the relMSE column is the CPU's)
+#   r. the bundled cloud at 1920x1080 with the shadow rays' Russian roulette off and on (the
+#      roulette's own gain, same binary, same card)
 #   q. (instead of 1) the quick check: the GPU suite and one memcheck and racecheck render
 #   here:  scripts/device/stage.sh build
 #   there: scripts/device/gpu-proof.sh [BIN_DIR, default .device] [STEPS, default 1234]
@@ -127,6 +129,16 @@ case $steps in *f*)
   mkdir -p "$logs/figures"
   run_step figure8 200 "$bin/oc_figures" --backend cuda --figure8 --throughput --ref-spp "${FIG8_REF_SPP:-4096}" \
     --spp-list 10,100,1000 --out-dir "$logs/figures"
+  ;;
+esac
+case $steps in *r*)
+  python3 -c "import json,sys; d=json.load(open(sys.argv[1])); d['cloud']['shadow_roulette']=0.0; json.dump(d, open(sys.argv[2],'w'))" \
+    assets/scenes/bunny-cloud.json assets/scenes/bunny-cloud-no-roulette.json
+  for v in bunny-cloud-no-roulette bunny-cloud; do
+    run_step "$v-1080p-r" 120 "$bin/octocloud" render --backend cuda --scene "assets/scenes/$v.json" \
+      --size 1920x1080 --spp 64 --out "$logs/$v-1080p-r.png" --stats "$logs/$v-1080p-r.json"
+  done
+  rm -f assets/scenes/bunny-cloud-no-roulette.json
   ;;
 esac
 case $steps in *9*)

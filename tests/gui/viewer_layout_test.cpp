@@ -453,6 +453,11 @@ TEST(StatusLine, SamplesTimesAndWhatIsBuilt) {
       << status_line(info, s);
   info.render_width = 320;  // moving: a smaller image, no estimate
   EXPECT_EQ(status_line(info, s).find("about"), std::string::npos);
+  // The error estimated from the image's own noise, once there is one.
+  EXPECT_EQ(status_line(info, s).find("relMSE"), std::string::npos);
+  info.relmse_estimate = 2.345e-3;
+  EXPECT_NE(status_line(info, s).find("| est. relMSE 2.3e-03"), std::string::npos)
+      << status_line(info, s);
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ TEST(FieldCount, CountsTheFieldsOfAggregates) {
   // The guarded structs themselves (each guard in its .cpp asserts the same numbers).
   static_assert(field_count<Camera>() == 4);
   static_assert(field_count<FrameSettings>() == 8);
-  static_assert(field_count<Scene>() == 25);
+  static_assert(field_count<Scene>() == 26);
   SUCCEED();
 }
 
@@ -71,8 +71,9 @@ TEST(SceneEquality, EveryFieldCountsAndTheCacheReadsOnlyItsOwn) {
   check([](Scene& s) { s.g = 0.5f; }, false);
   check([](Scene& s) { s.density = Density::Coverage; }, false);
   check([](Scene& s) { s.max_volume_bounces = 7; }, false);
+  check([](Scene& s) { s.shadow_roulette = 2.0f; }, false);
   check([](Scene& s) { s.emission.y = 0.5f; }, false);
-  EXPECT_EQ(changed, 25) << "one edit per field, each noticed by operator==";
+  EXPECT_EQ(changed, 26) << "one edit per field, each noticed by operator==";
   EXPECT_EQ(cache_changed, 10);
 }
 

@@ -316,6 +316,52 @@ TEST(PhysicalMedium, SingleScatteringInOneLeafMatchesQuadrature) {
   }
 }
 
+// Shadow rays' Russian roulette (Scene::shadow_roulette, render/medium.h): the mean of the
+// estimate over many path streams equals the exact transmittance (roulette off) within 4 standard
+// errors, at optical depths from under the bound to far past it, while the rays that lose stop
+// early; off, the estimate is exactly the deterministic one.
+TEST(PhysicalMedium, ShadowRouletteIsUnbiasedAndStopsEarly) {
+  const Case& bunny = cases()[1];  // bunny r = 0.1 solid
+  const Octree& tree = bunny.tree;
+  const Vec3 x(-0.45f, 0.02f, 0.03f), y(0.48f, 0.05f, -0.02f);  // through the body
+  for (float sigma : {0.5f, 2.0f, 4.0f, 8.0f, 30.0f}) {
+    Scene s = bare_physical_scene(sigma, 0.9f, 0.0f, 0.0f);
+    s.shadow_roulette = 0.0f;
+    const RenderParams off = params_for(tree, s);
+    const Rng path = Rng::for_sample(1, 2, 3);
+    const double exact =
+        shadow_transmittance_for<CloudModel::Physical>(off, x, y, ~0u, 0.0f, &path);
+    s.shadow_roulette = 1.0f;  // a low bound, so most rays play
+    const RenderParams on = params_for(tree, s);
+    const int n = 400000;
+    double sum = 0.0, sum2 = 0.0;
+    long lost = 0;
+    for (int i = 0; i < n; ++i) {
+      const Rng r = Rng::for_sample(7, uint32_t(i), 11);
+      const double v = shadow_transmittance_for<CloudModel::Physical>(on, x, y, ~0u, 0.0f, &r);
+      sum += v;
+      sum2 += v * v;
+      lost += v == 0.0;
+      if (i < 16) {  // with the roulette off the path's stream plays no part
+        EXPECT_EQ(exact, shadow_transmittance_for<CloudModel::Physical>(off, x, y, ~0u, 0.0f, &r));
+      }
+    }
+    const double mean = sum / n, se = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+    std::printf("[roulette] sigma %5.1f: exact %.6g, with roulette %.6g +- %.2g, %.1f%% lost\n",
+                sigma, exact, mean, se, 100.0 * double(lost) / n);
+    ASSERT_GT(exact, 0.0);
+    // Survivors expected: n T / exp(-bound). Where that is under one (sigma 30: 1e-5), the
+    // sample cannot show the mean; it must then be all zeros or rare survivors.
+    const double survivors = n * exact / std::exp(-1.0);
+    if (survivors > 100.0) {
+      EXPECT_NEAR(mean, exact, 4.0 * se) << "sigma " << sigma;
+    } else {
+      EXPECT_LT(n - lost, 10) << "sigma " << sigma;
+    }
+    if (-std::log(exact) > 3.0) EXPECT_GT(lost, n / 2) << "deep rays mostly stop early";
+  }
+}
+
 TEST(PhysicalMedium, HenyeyGreensteinSampling) {
   for (float g : {-0.9f, -0.3f, 0.0f, 0.5f, 0.85f, 0.99f}) {
     // The pdf over the sphere integrates to 1: 2 pi \int p(c) dc, Simpson in c = cos theta.
