@@ -20,6 +20,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -51,6 +52,15 @@ class HostExec {
   template <class Kernel>
   void for_each(uint32_t n, const Kernel& k, const char* /*what*/) {
     parallel_ranges(n, [&](uint32_t b, uint32_t e) {
+      for (uint32_t i = b; i < e; ++i) k(i);
+    });
+  }
+  // The same, but a chunk starts only while *cancel is false (an interruptible pass: the caller
+  // discards whatever ran).
+  template <class Kernel>
+  void for_each_cancellable(uint32_t n, const Kernel& k, const std::atomic<bool>& cancel) {
+    parallel_ranges(n, [&](uint32_t b, uint32_t e) {
+      if (cancel.load(std::memory_order_relaxed)) return;
       for (uint32_t i = b; i < e; ++i) k(i);
     });
   }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <string>
@@ -41,8 +42,19 @@ class CpuDevice : public HostExec {
   // Pixels in rows (one thread walks a range; no warps to keep together).
   template <class K>
   void for_each_pixel(uint32_t w, uint32_t h, const K& k, const char* what) {
-    for_each(w * h, k, what);
+    if (cancel_)
+      for_each_cancellable(w * h, k, *cancel_);
+    else
+      for_each(w * h, k, what);
   }
+  // A flag that stops a pass between chunks of 64 pixels (null: none); the renderer discards a
+  // stopped pass (BackendRenderer::render_pass).
+  void set_cancel(const std::atomic<bool>* cancel) { cancel_ = cancel; }
+
+ private:
+  const std::atomic<bool>* cancel_ = nullptr;
+
+ public:
   // The CPU renders every pass with RenderPassKernel.
   bool custom_pass(const RenderParams&, const FilmView&, uint32_t, uint32_t) { return false; }
 };

@@ -3,6 +3,7 @@
 // virtual dispatch stays on the host.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -82,6 +83,11 @@ class Renderer {
   virtual void reset() = 0;
   // Adds `spp` samples per pixel. Blocks until done.
   virtual void render_pass(uint32_t spp) = 0;
+  // A flag another thread sets to stop a running pass (the viewer: a change or Esc takes effect
+  // at once, however long the pass). The CPU backend checks it between chunks of 64 pixels; a
+  // stopped pass adds nothing and the accumulation restarts at 0 spp (the caller changes the
+  // frame next). The CUDA backend ignores it (its passes are short kernels). Null: none.
+  virtual void set_cancel_flag(const std::atomic<bool>* flag) { (void)flag; }
   // The accumulation: means, dropped samples, tone mapping into host memory.
   virtual Film& film() = 0;
   // The same film when it lives in device memory and can tone-map into it; null on the CPU.

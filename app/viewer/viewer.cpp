@@ -225,9 +225,13 @@ void ViewerApp::draw(int fw, int fh) {
   }
   glDisable(GL_SCISSOR_TEST);
   glViewport(0, 0, fw, fh);
-  if (shot_.pending && !shot_.with_panel) capture(shot_, r, fh);
+  // A screenshot (and its linear hand-off) waits for the full image and estimator, up to a
+  // second (a running turntable keeps the preview: then it takes what is shown).
+  shot_waited_ = shot_.pending ? shot_waited_ + 1 : 0;
+  const bool full_image = !render_.previewing() || shot_waited_ > 60;
+  if (shot_.pending && full_image && !shot_.with_panel) capture(shot_, r, fh);
   imgui_.draw();
-  if (shot_.pending && shot_.with_panel) capture(shot_, PixelRect{0, 0, fw, fh}, fh);
+  if (shot_.pending && full_image && shot_.with_panel) capture(shot_, PixelRect{0, 0, fw, fh}, fh);
 }
 
 void ViewerApp::capture(const ScreenshotRequest& request, const PixelRect& r, int fh) {

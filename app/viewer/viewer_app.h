@@ -82,6 +82,7 @@ class ViewerApp {
   long long rendering_frames_ = 0;  // frames that ran a render pass, and their work in ms
   double rendering_ms_sum_ = 0.0;
   ScreenshotRequest shot_;
+  int shot_waited_ = 0;  // frames a pending screenshot waited for the preview to end
   std::string screenshot_message_;
   std::string error_;
   std::optional<std::string> pending_build_;  // an expensive build's question, waiting

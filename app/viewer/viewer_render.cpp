@@ -17,6 +17,12 @@ namespace oc {
 
 namespace {
 constexpr double kMotionHoldSeconds = 0.3;  // reduced resolution lasts this long after a change
+// While the camera or a setting moves, the physical medium's paths stop after this many
+// scattering events (a thick cloud's paths run to hundreds): the preview the status line names.
+// The full estimator returns with the full-size image.
+constexpr uint32_t kPreviewVolumeEvents = 16;
+// A running pass whose view changed is stopped once it has run this long (seconds).
+constexpr double kMinPassBeforeCancel = 0.1;
 
 // The image is a GL texture: never larger than the GL allows (a wider window stretches it).
 int max_texture_size() {
@@ -57,9 +63,12 @@ ViewerRender::ViewerRender(const RenderJob& job, bool synchronous)
   async_passes_ = !cuda && !synchronous;
   deferred_cache_ = async_passes_;
   renderer_->set_light_cache_deferred(deferred_cache_);
+  // A pass on the worker stops when the view changes under it (or on quitting).
+  if (async_passes_) renderer_->set_cancel_flag(&cancel_pass_);
 }
 
 ViewerRender::~ViewerRender() {
+  cancel_pass_ = true;              // quitting: a long pass stops at its next chunk
   if (pass_.valid()) pass_.wait();  // the worker still uses the renderer
 }
 
@@ -80,8 +89,17 @@ bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interactin
   interacting_ = interacting_ || interacting;
   const bool settle = std::exchange(settle_, false);
   if (pass_.valid()) {
-    if (!settle && pass_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
-      return false;  // keep showing the last image
+    if (!settle && pass_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+      // A pass that has run kMinPassBeforeCancel while the view it renders changed is stopped
+      // (a change takes effect at once however long passes are); a shorter one finishes and is
+      // shown, so a view changing every frame (the turntable) still shows each pass.
+      const bool stale = pending_tree_ || s.scene != pass_scene_ || s.camera != pass_camera_ ||
+                         fw != pass_fw_ || fh != pass_fh_;
+      const double running = std::chrono::duration<double>(Clock::now() - pass_start_).count();
+      if (!(stale && running >= kMinPassBeforeCancel)) return false;  // keep the last image
+      cancel_pass_ = true;
+      pass_.wait();
+    }
     finish_pass();
     // Shown before the inputs move on: when they change every frame (the turntable, a long
     // drag), each finished pass is still seen, instead of being reset unseen by the next change.
@@ -114,6 +132,10 @@ bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interactin
   // Settling holds back only a pass that would run on the worker past this frame's capture; a
   // pass on this thread ends (and is tone-mapped) before it.
   if (has_octree_ && !s.paused && samples_done_ < target && !(settle && async_passes_)) {
+    pass_scene_ = s.scene;  // what the pass renders, to tell when it goes stale
+    pass_camera_ = s.camera;
+    pass_fw_ = fw;
+    pass_fh_ = fh;
     start_pass(target);
     // A pass on this thread (CUDA, --frames) is done: tone-map it now, so that this frame shows
     // it (the tone map before the pass would show it one frame late).
@@ -178,6 +200,17 @@ void ViewerRender::apply_inputs(const ViewSettings& s, int fw, int fh) {
   const int divisor = now < motion_until_ ? motion_divisor_ : 1;
   want.frame.width = std::min(reduced_size(fw, divisor), max_texture_size());
   want.frame.height = std::min(reduced_size(fh, divisor), max_texture_size());
+  // The preview while moving: the smaller image, and for the physical medium fewer scattering
+  // events a path (brighter where multiple scattering is cut short, so it is labelled).
+  preview_.clear();
+  if (divisor > 1) {
+    preview_ = "preview while moving: 1/" + std::to_string(divisor) + " size";
+    if (want.scene.model == CloudModel::Physical &&
+        want.scene.max_volume_bounces > kPreviewVolumeEvents) {
+      want.scene.max_volume_bounces = kPreviewVolumeEvents;
+      preview_ += ", " + std::to_string(kPreviewVolumeEvents) + " volume events";
+    }
+  }
   if (!have_applied_ || want != applied_) {
     renderer_->set_frame(want.scene, want.camera, want.frame);  // resets accumulation
     applied_ = want;
@@ -225,6 +258,8 @@ void ViewerRender::update_light_cache() {
 }
 
 void ViewerRender::start_pass(uint32_t target_spp) {
+  cancel_pass_ = false;
+  pass_start_ = Clock::now();
   pass_pixels_ = uint64_t(applied_.frame.width) * uint64_t(applied_.frame.height);
   pass_spp_ = scheduler_.spp_for_pass(pass_pixels_, target_spp - samples_done_);
   Renderer* r = renderer_.get();
@@ -256,7 +291,9 @@ void ViewerRender::start_pass(uint32_t target_spp) {
 void ViewerRender::finish_pass() {
   std::future<double> f = std::move(pass_);
   const double seconds = f.get();  // rethrows the pass's exception at the frame boundary
-  scheduler_.record_pass(seconds, pass_pixels_, pass_spp_);
+  // A stopped pass added nothing (the accumulation restarted): its time says nothing of the rate.
+  if (!cancel_pass_.load()) scheduler_.record_pass(seconds, pass_pixels_, pass_spp_);
+  cancel_pass_ = false;
   last_pass_ms_ = seconds * 1e3;
   samples_done_ = renderer_->samples_done();
   light_cache_seconds_ = renderer_->stats().light_cache_seconds;
@@ -345,6 +382,7 @@ void ViewerRender::fill_panel(PanelInfo& p, int fw, int fh) const {
   p.pass_ms = last_pass_ms_;
   p.pass_running = pass_.valid();
   p.samples_per_second = scheduler_.samples_per_second();
+  p.preview = preview_;
   // Only for the accumulation on screen (set_frame or a new cache restarts it at 0).
   p.relmse_estimate = noise_spp_ <= samples_done_ ? noise_.relmse() : -1.0;
   p.light_cache_seconds = light_cache_seconds_;

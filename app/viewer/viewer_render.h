@@ -7,6 +7,7 @@
 // context current.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <future>
 #include <memory>
@@ -75,6 +76,8 @@ class ViewerRender final : public OctreeSink {
 
   uint32_t samples_done() const { return samples_done_; }
   uint32_t shown_spp() const { return shown_spp_; }  // samples per pixel of the shown image
+  // Whether the frame is the preview of a moving camera (screenshots wait for the full image).
+  bool previewing() const { return !preview_.empty(); }
   // The shown image reads the light cache's scene but was lit by shadow rays (the cache was
   // still being made).
   // How the light reaching the shown image's voxels was estimated, when not by the scene's whole
@@ -169,6 +172,14 @@ class ViewerRender final : public OctreeSink {
   // Reduced resolution while the camera or a slider moves.
   Clock::time_point motion_until_{};
   int motion_divisor_ = 1;
+  std::string preview_;  // what the preview changes while moving (empty: the full estimator)
+  // The pass on the worker: a flag that stops it (Renderer::set_cancel_flag), when it started and
+  // the view it renders (a change makes it stale).
+  std::atomic<bool> cancel_pass_{false};
+  Clock::time_point pass_start_{};
+  Scene pass_scene_;
+  Camera pass_camera_;
+  int pass_fw_ = 0, pass_fh_ = 0;
 };
 
 }  // namespace oc

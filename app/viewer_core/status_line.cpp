@@ -30,6 +30,7 @@ std::string status_line(const PanelInfo& info, const ViewSettings& s) {
       std::snprintf(buf, sizeof(buf), " | about %.1f h to %u spp", left / 3600.0, s.target_spp);
     line += buf;
   }
+  if (!info.preview.empty()) line += " | " + info.preview;
   // The error the image has now, estimated from its own noise: when to stop.
   if (info.relmse_estimate >= 0.0) {
     std::snprintf(buf, sizeof(buf), " | est. relMSE %.1e", info.relmse_estimate);

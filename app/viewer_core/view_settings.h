@@ -58,6 +58,7 @@ struct PanelInfo {
   bool pass_running = false;              // a pass is in flight on the worker
   double samples_per_second = 0, light_cache_seconds = 0;
   double relmse_estimate = -1;  // from the image's own noise (app/noise_estimate.h); < 0: none
+  std::string preview;          // "preview while moving: ..." while the camera moves, else empty
   OctreeInfo tree;
   bool building = false;
   std::string build_stage;

@@ -455,6 +455,11 @@ TEST(StatusLine, SamplesTimesAndWhatIsBuilt) {
   EXPECT_EQ(status_line(info, s).find("about"), std::string::npos);
   // The error estimated from the image's own noise, once there is one.
   EXPECT_EQ(status_line(info, s).find("relMSE"), std::string::npos);
+  info.preview = "preview while moving: 1/3 size, 16 volume events";
+  EXPECT_NE(status_line(info, s).find("| preview while moving: 1/3 size, 16 volume events"),
+            std::string::npos)
+      << status_line(info, s);
+  info.preview.clear();
   info.relmse_estimate = 2.345e-3;
   EXPECT_NE(status_line(info, s).find("| est. relMSE 2.3e-03"), std::string::npos)
       << status_line(info, s);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # GUI test of `octocloud view` under Xvfb (Mesa llvmpipe), CPU backend, bundled bunny, 480x360.
-#   viewer_test.sh frames|interactive|layout|taps|fixmodel|confirm|wait|turntable|escape|errors OCTOCLOUD [PYTHON]
+#   viewer_test.sh frames|interactive|layout|taps|fixmodel|confirm|wait|turntable|escape|interrupt|errors OCTOCLOUD [PYTHON]
 # frames:      --frames N --screenshot: right size, shows the cloud (varied, unlike a view with the
 #              model out of sight), equal to `octocloud render` at the same settings; with the panel
 #              the window is the image plus the docked panel and status line, the image uncovered;
@@ -30,6 +30,8 @@
 # turntable:   T spins the view on the CPU backend: within half a second the image differs from
 #              the still one, and half a second later again (each finished pass is shown).
 # escape:      Esc with a combo box open closes it and the viewer stays; Esc again quits (0).
+# interrupt:   the physical cloud at 1280x720 on the CPU (passes of seconds): Esc during a pass
+#              quits within 0.6 s (the pass stops at its next chunk of pixels; 1.1 s before).
 # errors:      no DISPLAY, unwritable screenshot, missing model, over-budget resolution: one clear
 #              message and exit status 1, never a crash.
 set -u
@@ -545,6 +547,32 @@ turntable_inner() {
   wait "$pid" || fail "the viewer exited with $?"
 }
 
+# ---- interrupt: Esc during a pass of seconds quits at once ------------------------------------
+interrupt_inner() {
+  "$bin" view --backend cpu --scene "$here/../../assets/scenes/bunny-cloud.json" --size 1280x720 \
+    > out.txt 2> err.txt &
+  local pid=$!
+  local wid
+  viewer_window "$pid" || return
+  sleep 6  # the octree built, the light passes running (each seconds long on two cores)
+  xdotool mousemove --window "$wid" 900 300
+  local t0 t1
+  t0=$(date +%s.%N)
+  xdotool key Escape
+  local i
+  for i in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.05; done
+  t1=$(date +%s.%N)
+  if kill -0 "$pid" 2>/dev/null; then
+    fail "Esc during a pass did not quit within 5 s"
+    kill "$pid"
+  fi
+  wait "$pid" || fail "the viewer exited with $?"
+  local took
+  took=$(python3 -c "print(f'{$t1 - $t0:.2f}')")
+  echo "Esc during a pass: quit after $took s"
+  python3 -c "import sys; sys.exit(0 if $t1 - $t0 < 0.6 else 1)" || fail "Esc took $took s (over 0.6 s)"
+}
+
 # ---- escape: Esc in an open combo box closes it and keeps the viewer; Esc again quits -------
 escape_inner() {
   # 640x480 with the docked panel at the default scale: the Cloud section's "lighting" combo
@@ -577,7 +605,7 @@ case $part in
     xvfb bash "$here/$(basename "$0")" interactive-inner "$bin" "$py"
     exit $? ;;
   interactive-inner) interactive_inner ;;
-  layout | taps | fixmodel | confirm | wait | turntable | escape)
+  layout | taps | fixmodel | confirm | wait | turntable | escape | interrupt)
     xvfb bash "$here/$(basename "$0")" "$part-inner" "$bin" "$py"
     exit $? ;;
   layout-inner) layout_inner ;;
@@ -587,8 +615,9 @@ case $part in
   wait-inner) wait_inner ;;
   turntable-inner) turntable_inner ;;
   escape-inner) escape_inner ;;
+  interrupt-inner) interrupt_inner ;;
   errors) errors_part ;;
-  *) echo "usage: $0 frames|interactive|layout|taps|fixmodel|confirm|wait|turntable|escape|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
+  *) echo "usage: $0 frames|interactive|layout|taps|fixmodel|confirm|wait|turntable|escape|interrupt|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
 esac
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"
