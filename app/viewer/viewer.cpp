@@ -17,6 +17,9 @@
 
 namespace oc {
 
+// Seconds of samples on screen past which quitting saves a recovery scene.
+constexpr double kRecoverySeconds = 5.0;
+
 int run_viewer(const RenderJob& job, const ViewFlags& flags) {
   try {  // a missing --screenshot-dir is created at start, or refused here
     if (!flags.screenshot_dir.empty() && prepare_screenshot_dir(flags.screenshot_dir))
@@ -78,6 +81,10 @@ void ViewerApp::update_layout(int fw, int fh) {
 int ViewerApp::run() {
   const Clock::time_point t0 = Clock::now();
   while (!window_.should_close()) frame();
+  // Quitting with more than a few seconds of samples on screen: the view's scene is saved (and
+  // said) so that the work can be had again (not for automation's --frames runs).
+  if (flags_.frames == 0 && render_.accumulated_seconds() > kRecoverySeconds)
+    handoff_.save_recovery_scene(layout_.image.w, layout_.image.h, render_.accumulated_seconds());
   if (flags_.frames > 0) {
     // Automation: one line of figures on stderr (stdout carries only screenshot paths).
     const double s = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -6,10 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
 
+#include "app/atomic_file.h"
 #include "app/image_io.h"
 #include "app/turntable.h"
 #include "app/viewer_core/scene_snapshot.h"
@@ -64,23 +66,27 @@ void ViewerHandoff::apply(const FileActions& a, int fw, int fh) {
   if (a.recall_bookmark >= 0) recall_bookmark(a.recall_bookmark);
 }
 
+ShownView ViewerHandoff::shown_view(int fw, int fh) const {
+  PanelInfo p;
+  model_.fill_panel(p, settings_);
+  ShownView v;
+  v.model = model_.model_path();
+  v.resolution = p.tree.present ? p.tree.resolution : settings_.resolution;
+  v.fill = p.tree.present ? p.tree.fill : settings_.fill;
+  v.scene = settings_.scene;
+  v.camera = render_.shown_camera(settings_.camera);
+  v.frame = render_.frame_settings();
+  v.frame.width = fw;
+  v.frame.height = fh;
+  v.spp = settings_.target_spp;
+  v.exposure = settings_.exposure;
+  return v;
+}
+
 std::string ViewerHandoff::save_scene(int fw, int fh) {
   if (fw <= 0 || fh <= 0) return "";
   try {
-    PanelInfo p;
-    model_.fill_panel(p, settings_);
-    ShownView v;
-    v.model = model_.model_path();
-    v.resolution = p.tree.present ? p.tree.resolution : settings_.resolution;
-    v.fill = p.tree.present ? p.tree.fill : settings_.fill;
-    v.scene = settings_.scene;
-    v.camera = render_.shown_camera(settings_.camera);
-    v.frame = render_.frame_settings();
-    v.frame.width = fw;
-    v.frame.height = fh;
-    v.spp = settings_.target_spp;
-    v.exposure = settings_.exposure;
-    const RenderJob job = shown_job(v);
+    const RenderJob job = shown_job(shown_view(fw, fh));
     const std::string path = save_scene_file(flags_.screenshot_dir, job, std::time(nullptr));
     last_scene_ = path;
     std::cout << path << std::endl;
@@ -90,6 +96,23 @@ std::string ViewerHandoff::save_scene(int fw, int fh) {
     std::cerr << "octocloud: save scene: " << e.what() << "\n";
     toasts_.error(std::string("scene not saved: ") + e.what());
     return "";
+  }
+}
+
+void ViewerHandoff::save_recovery_scene(int fw, int fh, double seconds) {
+  const std::string path = recovery_scene_path();
+  if (path.empty() || fw <= 0 || fh <= 0) return;
+  try {
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+    const std::string text = scene_json(shown_job(shown_view(fw, fh)));
+    write_file_atomic(path, text.data(), text.size());
+    std::fprintf(stderr,
+                 "octocloud: quit with %.0f s of samples on screen; the view is saved in %s "
+                 "(octocloud view --scene %s brings it back, render --scene renders it)\n",
+                 seconds, path.c_str(), path.c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "octocloud: the recovery scene was not saved: " << e.what() << "\n";
   }
 }
 

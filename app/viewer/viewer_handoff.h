@@ -15,6 +15,7 @@
 #include "app/viewer/window.h"
 #include "app/viewer_core/bookmarks.h"
 #include "app/viewer_core/recent_models.h"
+#include "app/viewer_core/scene_snapshot.h"
 #include "app/viewer_core/toasts.h"
 #include "app/viewer_core/view_settings.h"
 #include "app/viewer_core/viewer_model.h"
@@ -49,6 +50,9 @@ class ViewerHandoff {
 
   // The named actions (keys and panel buttons).
   std::string save_scene(int fb_width, int fb_height);  // returns the path ("" on failure)
+  // On quitting with `seconds` of samples on screen: the view's settings written to
+  // recovery_scene_path() and said on stderr, so nothing of the work is lost by accident.
+  void save_recovery_scene(int fb_width, int fb_height, double seconds);
   void copy_command(int fb_width, int fb_height);
   void open_model(const std::string& path);
   void reload_model();
@@ -65,6 +69,7 @@ class ViewerHandoff {
   Window& window_;
   CameraBookmarks bookmarks_;
   RecentModels recent_;
+  ShownView shown_view(int fb_width, int fb_height) const;  // what a saved scene holds
   Toasts toasts_;
   bool turntable_ = false;
   float turntable_deg_per_s_ = 30.0f;

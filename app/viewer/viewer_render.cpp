@@ -296,6 +296,10 @@ void ViewerRender::finish_pass() {
   cancel_pass_ = false;
   last_pass_ms_ = seconds * 1e3;
   samples_done_ = renderer_->samples_done();
+  // The time in this accumulation (a restart, seen as fewer samples than before, starts it over).
+  if (samples_done_ <= accumulated_spp_) accumulated_seconds_ = 0.0;
+  if (samples_done_ > 0) accumulated_seconds_ += seconds;
+  accumulated_spp_ = samples_done_;
   light_cache_seconds_ = renderer_->stats().light_cache_seconds;
   image_dirty_ = true;
   // The error from the image's own noise (app/noise_estimate.h): a host copy of the mean at

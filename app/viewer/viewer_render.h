@@ -75,6 +75,8 @@ class ViewerRender final : public OctreeSink {
   bool making_light_cache() const { return light_cache_thread_.busy(); }
 
   uint32_t samples_done() const { return samples_done_; }
+  // Seconds of passes in the accumulation on screen (what quitting would lose).
+  double accumulated_seconds() const { return samples_done_ > 0 ? accumulated_seconds_ : 0.0; }
   uint32_t shown_spp() const { return shown_spp_; }  // samples per pixel of the shown image
   // Whether the frame is the preview of a moving camera (screenshots wait for the full image).
   bool previewing() const { return !preview_.empty(); }
@@ -158,6 +160,8 @@ class ViewerRender final : public OctreeSink {
   uint64_t noise_frame_ = 0;      // the image size it looked at
   std::vector<float> noise_rgb_;  // host scratch
   double last_pass_ms_ = 0.0;
+  double accumulated_seconds_ = 0.0;  // pass time since the accumulation last restarted
+  uint32_t accumulated_spp_ = 0;      // samples_done_ when it was last added to
   double light_cache_seconds_ = 0.0;
 
   // CPU backend: the light cache is made on its own thread while the passes go on with shadow

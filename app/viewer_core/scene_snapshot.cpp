@@ -1,5 +1,6 @@
 #include "app/viewer_core/scene_snapshot.h"
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "app/atomic_file.h"
@@ -29,6 +30,17 @@ std::string save_scene_file(const std::string& dir, const RenderJob& job, std::t
   const std::string text = scene_json(job);
   write_file_atomic(path, text.data(), text.size());
   return path;
+}
+
+std::string recovery_scene_path() {
+  namespace fs = std::filesystem;
+  const char* state = std::getenv("XDG_STATE_HOME");
+  if (state && state[0] == '/')
+    return (fs::path(state) / "octocloud" / "recovery-scene.json").string();
+  const char* home = std::getenv("HOME");
+  if (home && home[0] == '/')
+    return (fs::path(home) / ".local" / "state" / "octocloud" / "recovery-scene.json").string();
+  return "";
 }
 
 std::string reproduce_command(const std::string& scene_path, const RenderJob& job,

@@ -32,6 +32,10 @@ RenderJob shown_job(const ShownView& view);
 // Throws oc::Error naming the path when it cannot be written.
 std::string save_scene_file(const std::string& dir, const RenderJob& job, std::time_t when);
 
+// Where quitting with unsaved samples writes the view's scene: $XDG_STATE_HOME/octocloud/
+// recovery-scene.json, else $HOME/.local/state/octocloud/recovery-scene.json; "" without either.
+std::string recovery_scene_path();
+
 // `octocloud render --scene SCENE --spp N --out OUT` with this executable's absolute path and the
 // scene's absolute path (shell-quoted): the command that reproduces the saved view.
 std::string reproduce_command(const std::string& scene_path, const RenderJob& job,

@@ -31,7 +31,8 @@
 #              the still one, and half a second later again (each finished pass is shown).
 # escape:      Esc with a combo box open closes it and the viewer stays; Esc again quits (0).
 # interrupt:   the physical cloud at 1280x720 on the CPU (passes of seconds): Esc during a pass
-#              quits within 0.6 s (the pass stops at its next chunk of pixels; 1.1 s before).
+#              quits within 0.6 s (the pass stops at its next chunk of pixels; 1.1 s before), and
+#              saves the view as a recovery scene (said on stderr) that renders.
 # errors:      no DISPLAY, unwritable screenshot, missing model, over-budget resolution: one clear
 #              message and exit status 1, never a crash.
 set -u
@@ -554,7 +555,7 @@ interrupt_inner() {
   local pid=$!
   local wid
   viewer_window "$pid" || return
-  sleep 6  # the octree built, the light passes running (each seconds long on two cores)
+  sleep 10  # the octree built, passes running (each seconds long on two cores)
   xdotool mousemove --window "$wid" 900 300
   local t0 t1
   t0=$(date +%s.%N)
@@ -571,6 +572,12 @@ interrupt_inner() {
   took=$(python3 -c "print(f'{$t1 - $t0:.2f}')")
   echo "Esc during a pass: quit after $took s"
   python3 -c "import sys; sys.exit(0 if $t1 - $t0 < 0.6 else 1)" || fail "Esc took $took s (over 0.6 s)"
+  # Seconds of samples were on screen: the view's scene is saved and said, and it renders.
+  local rec="$XDG_STATE_HOME/octocloud/recovery-scene.json"
+  grep -q "the view is saved in $rec" err.txt || fail "quitting with samples on screen said nothing of a recovery scene"
+  [ -s "$rec" ] || fail "no recovery scene at $rec"
+  "$bin" render --backend cpu --scene "$rec" --size 32x24 --spp 1 --out rec.png > /dev/null 2>&1 ||
+    fail "the recovery scene does not render"
 }
 
 # ---- escape: Esc in an open combo box closes it and keeps the viewer; Esc again quits -------
