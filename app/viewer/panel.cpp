@@ -439,6 +439,7 @@ void draw_help_overlay(bool& open) {
          "screenshot (PNG, and PFM and EXR beside it; the image, or with the panel when ticked)"},
         {"Shift + P", "screenshot of the other kind (window / image)"},
         {"drag the panel's edge", "panel width (double-click: default)"},
+        {"Ctrl+Z, Ctrl+Shift+Z", "undo, redo a settings change (cloud, light, resolution...)"},
         {"Ctrl+S", "save the scene file of what is shown"},
         {"Ctrl+C", "copy the `octocloud render` command for it"},
         {"1-4, Ctrl+1-4", "recall, save a camera view"},

@@ -166,6 +166,8 @@ void ViewerApp::frame() {
 
   try {
     handle_actions(actions);
+    // A change to the settings becomes an undo step once it holds still (SettingsHistory).
+    history_.observe(undo_state(), std::chrono::duration<double>(t0.time_since_epoch()).count());
     poll_model();
     if (shot_.pending) render_.settle();  // the PNG and its PFM / EXR: the same samples
     rendered_this_frame_ = render_.update(settings_, image.w, image.h, continuous || ui_dragging);

@@ -17,6 +17,7 @@
 #include "app/viewer/viewer_render.h"
 #include "app/viewer/window.h"
 #include "app/viewer/wireframe.h"
+#include "app/viewer_core/settings_history.h"
 #include "app/viewer_core/view_settings.h"
 #include "app/viewer_core/viewer_model.h"
 
@@ -44,6 +45,11 @@ class ViewerApp {
   void handle_input(const ViewportInput& in, bool& continuous);
   void handle_key(const KeyEvent& key);
   void handle_actions(const PanelActions& a);
+  // The octree for settings_'s resolution and fill: built, or asked first when expensive.
+  void request_rebuild();
+  // Ctrl+Z / Ctrl+Shift+Z: settings_ set back or forward one step (SettingsHistory).
+  void apply_undo_state(const UndoState& s);
+  UndoState undo_state() const;
   void frame_model();
   // The start view for the image's aspect (the job's camera, backed off until the model fits:
   // app/viewer_core/orbit_camera.h, back_off_to_fit); while the camera is still the start view,
@@ -86,6 +92,7 @@ class ViewerApp {
   std::string screenshot_message_;
   std::string error_;
   std::optional<std::string> pending_build_;  // an expensive build's question, waiting
+  SettingsHistory history_;                   // undo / redo of the settings
   int exit_code_ = 0;
 };
 

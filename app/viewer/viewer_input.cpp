@@ -52,6 +52,20 @@ void ViewerApp::handle_key(const KeyEvent& k) {
       shot_ = ScreenshotRequest{true, with_panel, "", false};
       break;
     }
+    case GLFW_KEY_Z:  // Ctrl+Z undo, Ctrl+Shift+Z redo (a text field keeps its own keys)
+    case GLFW_KEY_Y:  // Ctrl+Y redo
+      if (k.mods & GLFW_MOD_CONTROL) {
+        const bool redo = k.key == GLFW_KEY_Y || (k.mods & GLFW_MOD_SHIFT);
+        const UndoState now = undo_state();
+        const std::optional<UndoState> to = redo ? history_.redo(now) : history_.undo(now);
+        if (to) {
+          apply_undo_state(*to);
+          std::cout << "octocloud: " << (redo ? "redo" : "undo") << " (" << history_.undo_steps()
+                    << " steps back, " << history_.redo_steps() << " forward)\n"
+                    << std::flush;
+        }
+      }
+      break;
     case GLFW_KEY_W:
       settings_.wireframe = !settings_.wireframe;
       break;
@@ -102,19 +116,41 @@ void ViewerApp::handle_actions(const PanelActions& a) {
     settings_.resolution = model_.shown_resolution();
     settings_.fill = model_.shown_fill();
   }
-  if (a.rebuild) {
-    // An expensive build (BuildForecast::needs_confirmation) waits for the user's answer.
-    const std::optional<BuildForecast> f = model_.forecast(settings_);
-    if (f && f->needs_confirmation()) {
-      pending_build_ = f->question(settings_.resolution, settings_.fill);
-      std::cout << "octocloud: " << *pending_build_ << " (waiting for Build or Cancel)\n"
-                << std::flush;
-    } else {
-      pending_build_.reset();
-      model_.rebuild(settings_);
-    }
-  }
+  if (a.rebuild) request_rebuild();
   handoff_.apply(a.file, layout_.image.w, layout_.image.h);  // a saved scene: the image's size
+}
+
+void ViewerApp::request_rebuild() {
+  // An expensive build (BuildForecast::needs_confirmation) waits for the user's answer.
+  const std::optional<BuildForecast> f = model_.forecast(settings_);
+  if (f && f->needs_confirmation()) {
+    pending_build_ = f->question(settings_.resolution, settings_.fill);
+    std::cout << "octocloud: " << *pending_build_ << " (waiting for Build or Cancel)\n"
+              << std::flush;
+  } else {
+    pending_build_.reset();
+    model_.rebuild(settings_);
+  }
+}
+
+UndoState ViewerApp::undo_state() const {
+  UndoState u;
+  u.scene = settings_.scene;
+  u.resolution = settings_.resolution;
+  u.fill = settings_.fill;
+  u.exposure = settings_.exposure;
+  u.target_spp = settings_.target_spp;
+  return u;
+}
+
+void ViewerApp::apply_undo_state(const UndoState& u) {
+  const bool octree = u.resolution != settings_.resolution || u.fill != settings_.fill;
+  settings_.scene = u.scene;
+  settings_.resolution = u.resolution;
+  settings_.fill = u.fill;
+  settings_.exposure = u.exposure;
+  settings_.target_spp = u.target_spp;
+  if (octree) request_rebuild();
 }
 
 double ViewerApp::image_aspect() const {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # GUI test of `octocloud view` under Xvfb (Mesa llvmpipe), CPU backend, bundled bunny, 480x360.
-#   viewer_test.sh frames|interactive|layout|taps|fixmodel|confirm|wait|turntable|escape|interrupt|errors OCTOCLOUD [PYTHON]
+#   viewer_test.sh frames|interactive|layout|taps|fixmodel|confirm|undo|wait|turntable|escape|interrupt|errors OCTOCLOUD [PYTHON]
 # frames:      --frames N --screenshot: right size, shows the cloud (varied, unlike a view with the
 #              model out of sight), equal to `octocloud render` at the same settings; with the panel
 #              the window is the image plus the docked panel and status line, the image uncovered;
@@ -30,6 +30,8 @@
 # turntable:   T spins the view on the CPU backend: within half a second the image differs from
 #              the still one, and half a second later again (each finished pass is shown).
 # escape:      Esc with a combo box open closes it and the viewer stays; Esc again quits (0).
+# undo:        a resolution change by the slider, Ctrl+Z: the image before it again (byte for
+#              byte), Ctrl+Shift+Z: the changed one again.
 # interrupt:   the physical cloud at 1280x720 on the CPU (passes of seconds): Esc during a pass
 #              quits within 0.6 s (the pass stops at its next chunk of pixels; 1.1 s before), and
 #              saves the view as a recovery scene (said on stderr) that renders.
@@ -405,6 +407,30 @@ confirm_inner() {
   stop_viewer
 }
 
+# ---- undo: Ctrl+Z takes a resolution change back, Ctrl+Shift+Z brings it again ----------------
+undo_inner() {
+  start_viewer undo --spp 2 || return
+  sleep 2.5
+  snap before p 2
+  # The resolution slider (x 110-208 at y 103, as in confirm): near its coarse end, a cheap build.
+  xdotool mousemove --window "$wid" 200 103 click 1
+  sleep 2.5
+  snap changed p 2
+  check $png differ before.png changed.png 0.001
+  xdotool mousemove --window "$wid" 400 250
+  xdotool key ctrl+z
+  sleep 2.5
+  grep -q "octocloud: undo" out.txt || fail "Ctrl+Z: no undo ($(cat out.txt))"
+  snap undone p 2
+  check $png same before.png undone.png 0
+  xdotool key ctrl+shift+z
+  sleep 2.5
+  grep -q "octocloud: redo" out.txt || fail "Ctrl+Shift+Z: no redo ($(cat out.txt))"
+  snap redone p 2
+  check $png same changed.png redone.png 0
+  stop_viewer
+}
+
 # ---- wait: an orbit while a long light cache is being made shows within a second --------------
 # Presses P and waits (at most 2 s) for the new screenshot; prints its path.
 grab() {
@@ -612,19 +638,20 @@ case $part in
     xvfb bash "$here/$(basename "$0")" interactive-inner "$bin" "$py"
     exit $? ;;
   interactive-inner) interactive_inner ;;
-  layout | taps | fixmodel | confirm | wait | turntable | escape | interrupt)
+  layout | taps | fixmodel | confirm | undo | wait | turntable | escape | interrupt)
     xvfb bash "$here/$(basename "$0")" "$part-inner" "$bin" "$py"
     exit $? ;;
   layout-inner) layout_inner ;;
   taps-inner) taps_inner ;;
   fixmodel-inner) fixmodel_inner ;;
   confirm-inner) confirm_inner ;;
+  undo-inner) undo_inner ;;
   wait-inner) wait_inner ;;
   turntable-inner) turntable_inner ;;
   escape-inner) escape_inner ;;
   interrupt-inner) interrupt_inner ;;
   errors) errors_part ;;
-  *) echo "usage: $0 frames|interactive|layout|taps|fixmodel|confirm|wait|turntable|escape|interrupt|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
+  *) echo "usage: $0 frames|interactive|layout|taps|fixmodel|confirm|undo|wait|turntable|escape|interrupt|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
 esac
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"
