@@ -13,6 +13,7 @@
 #include "app/render_job.h"
 #include "app/viewer/panel_file.h"
 #include "app/viewer_core/colormap.h"
+#include "app/viewer_core/light_colour.h"
 #include "app/viewer_core/status_line.h"
 
 namespace oc {
@@ -178,8 +179,15 @@ void cloud_section(ViewSettings& s) {
 void light_section(ViewSettings& s) {
   if (!ImGui::CollapsingHeader("Light")) return;
   row_drag3("position", field_row(kSceneFields, "light.position"), s.scene.light_position, 0.01f);
-  row_drag3("intensity", field_row(kSceneFields, "light.intensity"), s.scene.light_intensity,
-            0.05f);
+  // The intensity as a colour and one strength number (app/viewer_core/light_colour.h).
+  const Field<Scene>& f = field_row(kSceneFields, "light.intensity");
+  LightColour lc = split_light(s.scene.light_intensity);
+  bool changed = ImGui::ColorEdit3("colour", &lc.colour.x, ImGuiColorEditFlags_Float);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("the light's colour");
+  changed |= ImGui::DragFloat("intensity", &lc.strength, std::max(0.01f, 0.01f * lc.strength),
+                              f.panel_lo(), f.panel_hi(), "%.2f", ImGuiSliderFlags_AlwaysClamp);
+  row_tooltip(f);
+  if (changed) s.scene.light_intensity = join_light(lc);
   row_slider("radius", field_row(kSceneFields, "light.radius"), s.scene.light_radius, "%.3f");
 }
 
