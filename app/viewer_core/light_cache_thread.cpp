@@ -59,10 +59,11 @@ WaitStatus LightCacheThread::status() const {
   if (pending_) return WaitStatus{"making the light cache", 0.0f};
   if (running_ && pending_id_ == latest_id_) {
     const uint32_t level = level_samples_.load();
-    // Short enough for the status line beside the spp at small windows: "light cache 64/4096".
+    // In words (issue 22): the level the image uses and where the build heads, then the whole
+    // build's progress: "refining the light cache (64 of 4096 samples a leaf) 30%".
     return WaitStatus{level == 0 ? std::string("making the light cache")
-                                 : "light cache " + std::to_string(level) + "/" +
-                                       std::to_string(running_samples_),
+                                 : "refining the light cache (" + std::to_string(level) + " of " +
+                                       std::to_string(running_samples_) + " samples a leaf)",
                       progress_.load()};
   }
   return WaitStatus{};
