@@ -385,13 +385,13 @@ OC_HD OC_INLINE OctreeBrick load_node64(const OctreeView& tree, uint32_t l, uint
 // changed bit of the stepped coordinate (one instruction), and re-seats the new cell from there
 // by child-mask tests only: where every node down to the current level exists (a move between
 // sibling bricks, the common case) the fine state is kept, with no plane tests and no iteration
-// of its own; else the walk goes on at the first empty cell's level. The ancestors on the path
-// are kept whole (mask and first child) in a stack indexed by level, so an ascent reads no
-// global memory.
+// of its own; else the walk goes on at the first empty cell's level. No stack: the current node,
+// its parent and the root are held in registers, and an ancestor further up is found again from
+// the root along the cell's path.
 //
 // The leaves visited and their parameters are those of a plain leaf-by-leaf walk of the merged
-// plane crossings (each plane's t from tplane, ties crossed together before any visit), so they
-// equal the binary traversal's (octree/traversal_binary.h) on every ray; the tests check both
+// plane crossings (each plane's t from the one formula, ties crossed together before any visit), so
+// they equal the binary traversal's (octree/traversal_binary.h) on every ray; the tests check both
 // against each other and against the exact oracle.
 // OutlineSetup: the set-up inlined (the default: 1.23-1.40x for the report model's kernels on an
 // H100, BENCHMARKS.md) or as a call (the physical medium's kernel, which inlines several

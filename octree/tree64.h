@@ -22,7 +22,6 @@
 #include <vector>
 
 #include "base/hostdev.h"
-#include "octree/morton.h"
 #include "octree/octree.h"
 
 namespace oc {
@@ -31,7 +30,6 @@ namespace oc {
 OC_HD OC_INLINE constexpr uint32_t levels64(uint32_t depth) {
   return depth <= 2 ? 1u : (depth + 1u) / 2u;
 }
-constexpr uint32_t kMaxLevels64 = levels64(kMaxOctreeDepth);
 
 // One upper level to derive: its nodes come from `count` binary nodes starting at `bin_offset`
 // (or, virtual_root, from the binary root's virtual parent: one node), are written at

@@ -238,7 +238,7 @@ class BackendRenderer final : public Renderer {
         });
     });
     if constexpr (Device::kHostMemory) {
-      if (cancel_ && cancel_->load()) {  // stopped part way: some pixels got samples, some not
+      if (dev_.cancelled()) {  // stopped part way: some pixels got samples, some not
         film_.clear();
         return;
       }
@@ -246,10 +246,7 @@ class BackendRenderer final : public Renderer {
     film_.add_samples(spp);
   }
   void set_cancel_flag(const std::atomic<bool>* flag) override {
-    if constexpr (Device::kHostMemory) {
-      cancel_ = flag;
-      dev_.set_cancel(flag);
-    }
+    if constexpr (Device::kHostMemory) dev_.set_cancel(flag);
   }
 
   Film& film() override { return film_; }
@@ -322,7 +319,6 @@ class BackendRenderer final : public Renderer {
   typename Device::template Buffer<OctreeBrick> nodes_;  // the 64-tree's upper levels
   typename Device::template Buffer<OctreeBrick> bricks_;
   uint32_t brick_base_ = 0;
-  const std::atomic<bool>* cancel_ = nullptr;  // stops a CPU pass (set_cancel_flag)
   typename Device::template Buffer<uint64_t> leaf_codes_;
   typename Device::template Buffer<uint8_t> coverage_;
   typename Device::template Buffer<float> cache_;

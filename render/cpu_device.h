@@ -50,13 +50,12 @@ class CpuDevice : public HostExec {
   // A flag that stops a pass between chunks of 64 pixels (null: none); the renderer discards a
   // stopped pass (BackendRenderer::render_pass).
   void set_cancel(const std::atomic<bool>* cancel) { cancel_ = cancel; }
+  bool cancelled() const { return cancel_ && cancel_->load(); }
+  // The CPU renders every pass with RenderPassKernel.
+  bool custom_pass(const RenderParams&, const FilmView&, uint32_t, uint32_t) { return false; }
 
  private:
   const std::atomic<bool>* cancel_ = nullptr;
-
- public:
-  // The CPU renders every pass with RenderPassKernel.
-  bool custom_pass(const RenderParams&, const FilmView&, uint32_t, uint32_t) { return false; }
 };
 
 }  // namespace oc

@@ -166,7 +166,7 @@ TEST_P(Tree64Traversal, SameVisitsAsTheBinaryTraversalBitForBit) {
   const Case& c = trees()[size_t(GetParam())];
   const OctreeView view = c.tree.view();
   const int per_family = 1500;
-  std::atomic<long> rays{0}, visits{0}, failures{0};
+  std::atomic<long> rays{0}, failures{0};
   std::vector<std::string> shown(kFamilyCount + kdFamilyCount + 2);
   const int families = int(kFamilyCount) + int(kdFamilyCount) + 2;
   tbb::parallel_for(0, families, [&](int fam) {
@@ -200,7 +200,6 @@ TEST_P(Tree64Traversal, SameVisitsAsTheBinaryTraversalBitForBit) {
   });
   std::string all;
   for (auto& s : shown) all += s;
-  (void)visits;
   std::printf("[64-tree] %s (depth %u): %ld rays, %ld differ from the binary traversal\n",
               c.name.c_str(), c.tree.header.depth, rays.load(), failures.load());
   EXPECT_EQ(failures.load(), 0) << c.name << ":\n" << all;
