@@ -71,9 +71,25 @@ include(cmake/Layers.cmake)
 oc_layer(oc_base base)
 # Mesh files (OBJ, PLY, PLY.gz) into triangles in file units.
 oc_layer(oc_mesh mesh SOURCES mesh/input_limits.cpp mesh/mesh_load.cpp mesh/mesh_obj.cpp mesh/mesh_ply.cpp
+         mesh/grid_common.cpp mesh/grid_openvdb.cpp mesh/grid_nanovdb.cpp
          DEPS oc_base LINK ZLIB::ZLIB)
+# Volume models: NanoVDB (Debian's libnanovdb-dev, header only; required) and OpenVDB
+# (libopenvdb-dev; without it .vdb files are refused with a message).
+find_path(OC_NANOVDB_INCLUDE nanovdb/NanoVDB.h REQUIRED)
+target_include_directories(oc_mesh SYSTEM PRIVATE ${OC_NANOVDB_INCLUDE})
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/cmake/OpenVDB)
+find_package(OpenVDB QUIET)
+set(OC_HAVE_OPENVDB OFF)
+if(OpenVDB_FOUND)
+  set(OC_HAVE_OPENVDB ON)
+  target_link_libraries(oc_mesh PRIVATE OpenVDB::openvdb)
+  target_compile_definitions(oc_mesh PRIVATE OC_HAVE_OPENVDB=1)
+  message(STATUS "octocloud: OpenVDB ${OpenVDB_VERSION}: .vdb volumes read and written")
+else()
+  message(STATUS "octocloud: OpenVDB not found (apt-get install libopenvdb-dev): no .vdb volumes")
+endif()
 # The sparse octree: voxelisation, solid fill, flattening, the parametric traversal.
-oc_layer(oc_octree octree SOURCES octree/bricks.cpp octree/tree64.cpp octree/build.cpp octree/build_pipeline_cpu.cpp octree/coverage.cpp
+oc_layer(oc_octree octree SOURCES octree/bricks.cpp octree/tree64.cpp octree/build.cpp octree/build_grid.cpp octree/build_pipeline_cpu.cpp octree/coverage.cpp
          octree/host_exec.cpp
          octree/leaf_boundary.cpp octree/resolution_budget.cpp octree/solid_fill.cpp
          DEPS oc_mesh LINK TBB::tbb)
@@ -116,6 +132,12 @@ file(GLOB OC_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 # may include it in a build without CUDA too.
 oc_layer(oc_app app SOURCES ${OC_APP_SOURCES} DEPS ${OC_RENDER_BACKENDS} OPTIONAL_INCLUDES render/cuda octree/cuda
          LINK nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::STB)
+# export-leaves writes .nvdb with NanoVDB's builder and .vdb with OpenVDB (app/grid_export.cpp).
+target_include_directories(oc_app SYSTEM PRIVATE ${OC_NANOVDB_INCLUDE})
+if(OC_HAVE_OPENVDB)
+  target_link_libraries(oc_app PRIVATE OpenVDB::openvdb)
+  target_compile_definitions(oc_app PRIVATE OC_HAVE_OPENVDB=1)
+endif()
 # Tests and benchmarks find the checkout's assets through OC_SOURCE_DIR; the binary itself does
 # not: it carries the default scene's values and looks for assets beside its own location.
 target_compile_definitions(oc_app PUBLIC OC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -15,6 +15,10 @@ struct RenderFlags {
   std::string medium, albedo, density, emission;  // the physical medium's flags
   std::string tile, spp_range;  // render only: one part of a split render (app/render_part.h)
   std::string res;              // --res, read by parse_decimal (strtod), as the viewer does
+  std::string grid;             // --grid NAME: a volume model's grid
+  double density_cutoff = 0;
+  CLI::Option* o_cutoff = nullptr;
+  bool keep_units = false;
   long long light_cache_samples = 0;
   CLI::Option* o_lcs = nullptr;
   double alpha = 0, threshold = 0, fov = 0, max_octree_mb = 0, exposure = 0;
@@ -52,6 +56,11 @@ int run_merge(const MergeFlags& f);
 
 struct ExportFlags {
   std::string model, fill = "shell", out;
+  std::string density = "one";  // a .vdb/.nvdb's values: one a leaf, or the coverage
+  std::string grid;             // a volume model's grid
+  double density_cutoff = 0;
+  bool keep_units = false;
+  CLI::Option* o_res = nullptr;
   double res = 0.02, max_octree_mb = 4096, max_memory_mb = 0;
   bool boundary = false;  // .obj only: the union's closed boundary instead of one box per leaf
   CLI::Option* o_mm = nullptr;

@@ -58,7 +58,13 @@ void add_render_flags(CLI::App& cmd, RenderFlags& f) {
   const auto build = [&](const char* key) { return flag_help(kBuildFields, d.build, key); };
   const auto job = [&](const char* key) { return flag_help(kJobFields, d, key); };
   cmd.add_option("--scene", f.scene, "scene file (JSON); default: the bundled bunny scene");
-  cmd.add_option("--model", f.model, "mesh file (.obj, .ply, .ply.gz); overrides the scene's");
+  cmd.add_option("--model", f.model,
+                 "model file: a mesh (.obj, .ply, .ply.gz) or a volume (.vdb, .nvdb, a float "
+                 "grid); overrides the scene's");
+  cmd.add_option("--grid", f.grid,
+                 "volume models: the grid to render (default 'density', else the only float grid)");
+  f.o_cutoff = cmd.add_option("--density-cutoff", f.density_cutoff, build("density_cutoff"));
+  cmd.add_flag("--keep-units", f.keep_units, build("keep_units"));
   f.o_res = cmd.add_option("--res", f.res, build("resolution"));
   cmd.add_option("--fill", f.fill, build("fill"));
   f.o_mb = cmd.add_option("--max-octree-mb", f.max_octree_mb, build("max_octree_mb"));
@@ -149,8 +155,22 @@ RenderJob make_job(const RenderFlags& f, const std::string& default_scene) {
     apply_default_scene(job);
   else
     load_scene_file(default_scene, job);
-  if (!f.model.empty()) job.model = f.model;
-  if (f.o_res && f.o_res->count()) job.build.resolution = parse_decimal("--res", f.res);
+  if (!f.model.empty()) {
+    job.model = f.model;
+    // The default scene's resolution is the bunny's: a volume given by --model alone is built
+    // at its own voxel size.
+    if (f.scene.empty()) job.build.resolution_from_grid = true;
+  }
+  if (f.o_res && f.o_res->count()) {
+    job.build.resolution = parse_decimal("--res", f.res);
+    job.build.resolution_from_grid = false;
+  }
+  if (!f.grid.empty()) job.build.grid_name = f.grid;
+  if (f.o_cutoff && f.o_cutoff->count()) {
+    if (!std::isfinite(f.density_cutoff)) throw Error("--density-cutoff must be a finite number");
+    job.build.density_cutoff = f.density_cutoff;
+  }
+  if (f.keep_units) job.build.keep_units = true;
   if (!f.fill.empty()) job.build.fill = parse_fill(f.fill);
   if (f.o_mb && f.o_mb->count()) {
     if (!(f.max_octree_mb > 0.0) || !std::isfinite(f.max_octree_mb))

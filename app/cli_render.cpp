@@ -172,7 +172,8 @@ int run_render(const RenderFlags& f) {
   std::string note;
   auto renderer = make_renderer(job.backend, &note);
   const auto t_load = std::chrono::steady_clock::now();
-  const Mesh mesh = load_mesh(job.model, read_limits_for_budget(job.max_memory_mb));
+  const Mesh mesh = load_mesh(job.model, read_limits_for_budget(job.max_memory_mb),
+                              GridSelection{job.build.grid_name});
   const double load_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
   uint64_t file_bytes = 0;
@@ -189,9 +190,14 @@ int run_render(const RenderFlags& f) {
   // Reported once the octree's estimate is known to fit (an error before stays one line), before
   // the build allocates.
   job.build.on_estimate = [&](const OctreeEstimate& e) {
-    std::cerr << (build_bar.enabled() ? "\n" : "") << "mesh: " << mesh.positions.size()
-              << " vertices, " << mesh.triangles.size() << " triangles, "
-              << mib_text(double(file_bytes)) << " read in " << load_seconds << " s ("
+    std::cerr << (build_bar.enabled() ? "\n" : "");
+    if (mesh.grid)
+      std::cerr << "volume: grid '" << mesh.grid->name << "', " << mesh.grid->voxels.size()
+                << " active voxels of " << mesh.grid->voxel_size << " file units, ";
+    else
+      std::cerr << "mesh: " << mesh.positions.size() << " vertices, " << mesh.triangles.size()
+                << " triangles, ";
+    std::cerr << mib_text(double(file_bytes)) << " read in " << load_seconds << " s ("
               << (load_seconds > 0 ? double(file_bytes) / 1e6 / load_seconds : 0.0)
               << " MB/s of file)\n";
     std::cerr << "octree: estimated ~" << e.leaves << " leaves, depth " << e.depth << ", at most "
@@ -217,7 +223,8 @@ int run_render(const RenderFlags& f) {
   facts.backend = renderer->backend();
   facts.leaves = tree.header.leaf_count;
   facts.held_bytes = double(mesh_bytes(mesh)) + double(octree_node_bytes(tree)) +
-                     double(octree_coverage_bytes(tree)) + double(frame_bytes(job.frame));
+                     double(octree_coverage_bytes(tree)) + double(tree.density_bytes()) +
+                     double(frame_bytes(job.frame));
   uint64_t total_bytes = 0;
   facts.device = renderer->device_memory(facts.device_free, total_bytes);
   facts.device_name = renderer->device_name();

@@ -19,6 +19,14 @@ constexpr Field<BuildOptions> kBuildFields[] = {
   Field<BuildOptions>("coverage", &BuildOptions::coverage,
                       "build each leaf's solid fraction (set when the medium needs it)")
       .flagged(kFieldNotInFile),
+  Field<BuildOptions>("density_cutoff", &BuildOptions::density_cutoff,
+                      "volume models (.vdb, .nvdb): voxels with a density above this become leaves"),
+  Field<BuildOptions>("keep_units", &BuildOptions::keep_units,
+                      "volume models: keep the file's world units (no centring or scaling)"),
+  Field<BuildOptions>("resolution_from_grid", &BuildOptions::resolution_from_grid,
+                      "volume models: leaves of the grid's own voxel size (a scene without a "
+                      "resolution, or the default scene with --model)")
+      .flagged(kFieldNotInFile),
   Field<BuildOptions>("max_octree_mb", &BuildOptions::max_octree_mb,
                       "refuse resolutions whose octree needs more")
       .with_unit("MiB").flagged(kFieldNotInFile),
@@ -33,9 +41,9 @@ constexpr Field<RenderJob> kJobFields[] = {
 };
 // clang-format on
 
-// BuildOptions' other four fields are the build's hooks (budget_note, cancel, progress,
-// on_estimate), not settings.
-static_assert(covers_every_field(kBuildFields, 4), "BuildOptions: a field has no row");
+// BuildOptions' other five fields are the build's hooks (budget_note, cancel, progress,
+// on_estimate) and the grid's name (a string: the scene file's "grid" key, app/scene_io.cpp).
+static_assert(covers_every_field(kBuildFields, 5), "BuildOptions: a field has no row");
 // RenderJob's other ten: the model (a path, relative to the scene file), the four structs with
 // tables of their own (build, scene, camera, frame) and the command line's (backend, out, stats,
 // max_memory_mb, checkpoint_seconds).

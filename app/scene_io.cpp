@@ -40,14 +40,20 @@ void load_scene_text(const std::string& text, const std::string& path_in, Render
   }
   try {
     // Every key but the model (a path) and comments is a row of a field table (app/job_fields.h).
-    check_known_keys(j, {"model", "comment"});
+    check_known_keys(j, {"model", "grid", "comment"});
     const std::filesystem::path dir = std::filesystem::path(path_in).parent_path();
     if (j.contains("model")) {
       if (!j["model"].is_string()) throw Error("model must be a file name (a string)");
       std::filesystem::path m = j["model"].get<std::string>();
       job.model = (m.is_relative() ? dir / m : m).lexically_normal().string();
     }
+    if (j.contains("grid")) {
+      if (!j["grid"].is_string()) throw Error("grid must be a grid name (a string)");
+      job.build.grid_name = j["grid"].get<std::string>();
+    }
     read_job_fields(j, job);
+    // A volume model with no resolution in its scene is built at the grid's own voxel size.
+    job.build.resolution_from_grid = !j.contains("resolution");
     job.build.coverage = needs_coverage(job.scene);
   } catch (const json::exception& e) {
     throw Error(path + ": " + e.what());

@@ -8,6 +8,7 @@
 
 #include "app/render_job.h"
 #include "app/settings_json.h"
+#include "mesh/mesh.h"
 
 namespace oc {
 
@@ -27,6 +28,9 @@ std::string scene_json(const RenderJob& job) {
   json j = job_fields_json(job);  // every row of the field tables (app/job_fields.h)
   if (!job.model.empty())
     j["model"] = std::filesystem::absolute(job.model).lexically_normal().string();
+  if (!job.build.grid_name.empty()) j["grid"] = job.build.grid_name;
+  // A volume built at its grid's voxel size: no resolution, so that reading it back does the same.
+  if (job.build.resolution_from_grid && is_volume_path(job.model)) j.erase("resolution");
   return j.dump(2) + "\n";
 }
 

@@ -99,7 +99,7 @@ std::vector<float> reference(Renderer& r, Setup s, uint32_t spp, uint32_t cache_
 // path_step, a grid of pixels, a few samples each).
 double mean_scatter_events(const Setup& s, int grid, uint32_t spp) {
   const RenderParams p = make_render_params(
-      s.tree.view(), nullptr, s.tree.coverage.empty() ? nullptr : s.tree.coverage.data(),
+      s.tree.view(), nullptr, s.tree.coverage.empty() ? nullptr : s.tree.coverage.data(), nullptr,
       s.job.scene, s.job.camera, s.job.frame);
   double events = 0;
   for (int gy = 0; gy < grid; ++gy)

@@ -124,6 +124,12 @@ void FanBuilder::add(uint32_t index) {
 // and they are harmless. The file loaders drop them (see append_polygon).
 void validate_mesh(const Mesh& mesh) {
   const std::string name = name_of(mesh);
+  if (mesh.grid) {
+    if (mesh.grid->voxels.empty())
+      throw Error(name + ": grid '" + excerpt(mesh.grid->name, 64) + "' has no active voxels");
+    OC_CHECK_EQ(mesh.grid->voxels.size(), mesh.grid->values.size());
+    return;
+  }
   if (mesh.positions.size() > kMaxVertices) {
     std::ostringstream s;
     s << name << ": too many vertices (" << mesh.positions.size() << ", at most " << kMaxVertices
@@ -162,12 +168,27 @@ void validate_mesh(const Mesh& mesh) {
   }
 }
 
-Mesh load_mesh(const std::string& path, const ReadLimits& limits) {
+bool is_volume_path(const std::string& path) {
+  return has_extension(path, ".vdb") || has_extension(path, ".nvdb");
+}
+
+Mesh load_mesh(const std::string& path, const ReadLimits& limits, const GridSelection& select) {
+  if (is_volume_path(path)) {
+    Mesh mesh;
+    mesh.source = printable_path(path);
+    mesh.grid = std::make_shared<const DensityGrid>(has_extension(path, ".vdb")
+                                                        ? load_openvdb(path, limits, select)
+                                                        : load_nanovdb(path, limits, select));
+    validate_mesh(mesh);
+    return mesh;
+  }
   const bool is_obj = has_extension(path, ".obj");
   const bool is_ply = has_extension(path, ".ply") || has_extension(path, ".ply.gz");
   const std::string name = printable_path(path);
   if (!is_obj && !is_ply) {
-    throw Error(name + ": unsupported mesh format (supported: .obj, .ply, .ply.gz)");
+    throw Error(
+        name +
+        ": unsupported model format (supported: .obj, .ply, .ply.gz meshes; .vdb, .nvdb volumes)");
   }
   // Never blocks: a FIFO, a device (/dev/zero named x.obj) or a directory is refused here.
   detail::OpenFile file;

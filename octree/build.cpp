@@ -12,6 +12,7 @@
 
 #include "base/check.h"
 #include "base/enum_names.h"
+#include "octree/build_grid.h"
 #include "octree/morton.h"
 #include "octree/resolution_budget.h"
 #include "octree/voxelize_triangle.h"
@@ -267,6 +268,7 @@ void check_octree_budget(const NormalizedMesh& nm, const BuildOptions& opt) {
 }
 
 Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
+  if (mesh.grid) return build_octree_from_grid(mesh, opt);
   const auto t_start = std::chrono::steady_clock::now();
   const uint32_t depth = depth_for_resolution(opt.resolution);
   if (!(opt.max_octree_mb > 0.0)) throw Error("the octree memory budget must be positive");
@@ -337,12 +339,20 @@ Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
   if (codes.size() > 0xffffffffull) throw Error("too many leaves for 32-bit indices");
   report(0.9f);
 
-  // 3. Levels bottom-up: level[depth] are the leaves, level[l] the parents of level[l+1].
+  // 3. Levels bottom-up.
+  build_levels(tree, std::move(codes));
+  finish_octree(tree, nm, opt, t_start);
+  return tree;
+}
+
+void build_levels(Octree& tree, std::vector<uint64_t>&& codes) {
+  OctreeHeader& h = tree.header;
+  const uint32_t depth = h.depth;
+  // level[depth] are the leaves, level[l] the parents of level[l+1].
   h.leaf_count = uint32_t(codes.size());
   if (depth == 0) {
     tree.leaf_codes = std::move(codes);
-    finish_octree(tree, nm, opt, t_start);
-    return tree;
+    return;
   }
   std::vector<std::vector<uint64_t>> level(depth + 1);
   level[depth] = std::move(codes);
@@ -379,8 +389,6 @@ Octree build_octree(const Mesh& mesh, const BuildOptions& opt) {
   h.node_count = uint32_t(total);
   tree.leaf_codes = std::move(level[depth]);
   std::vector<std::vector<uint64_t>>().swap(level);
-  finish_octree(tree, nm, opt, t_start);
-  return tree;
 }
 
 }  // namespace oc

@@ -21,6 +21,13 @@ struct BuildOptions {
   // for the physical medium's coverage density.
   bool coverage = false;
   double max_octree_mb = 4096;  // refuse before allocating when the estimate is larger
+  // A volume model (Mesh::grid, octree/build_grid.h): voxels with a value above density_cutoff
+  // become leaves; resolution_from_grid builds at the grid's own voxel size (resolution is then
+  // not read); keep_units places the grid in its file's world units (no centring or scaling).
+  double density_cutoff = 0.0;
+  bool resolution_from_grid = false;
+  bool keep_units = false;
+  std::string grid_name;  // which grid of the file (load_mesh's GridSelection); empty: the default
   // Which flag set that budget, for the refusal's message ("" : --max-octree-mb).
   std::string budget_note;
   // Optional: set to true from another thread to abandon the build (it then throws oc::Error).
@@ -85,8 +92,12 @@ void check_octree_budget(const NormalizedMesh& mesh, const BuildOptions& options
 
 // Throws oc::Error for bad options, for an estimate over the budget (the message gives the
 // estimated size and the finest resolution that fits, octree/resolution_budget.h), or when
-// cancelled.
+// cancelled. A volume model (mesh.grid) is built by build_octree_from_grid (octree/build_grid.h).
 Octree build_octree(const Mesh& mesh, const BuildOptions& options);
+
+// The node levels of tree (header.depth set) from its leaves' Morton codes, sorted and unique:
+// fills tree.nodes, tree.leaf_codes, header.node_count and header.leaf_count (both builders).
+void build_levels(Octree& tree, std::vector<uint64_t>&& codes);
 
 // Exposed for tests: cell coordinates (at the leaf level) of every leaf a triangle overlaps,
 // by brute force over all cells of its bounding box.

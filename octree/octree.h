@@ -94,6 +94,7 @@ struct OctreeArrays {
   uint32_t upper64_count = 0;
   const uint64_t* leaf_codes = nullptr;  // header.leaf_count
   const uint8_t* coverage = nullptr;     // header.leaf_count, or null when not built
+  const float* density = nullptr;        // header.leaf_count, or null (a mesh's octree)
   uint64_t peak_bytes = 0;               // the build's peak memory (budget accounting)
 };
 
@@ -110,6 +111,11 @@ struct Octree {
   // rule). Host memory, its own array beside the 8-byte nodes (which stay as they are); empty
   // unless BuildOptions::coverage asked for it. Not counted in bytes(): see coverage_bytes().
   std::vector<uint8_t> coverage;
+  // A volume model's density of leaf i (leaf order, as leaf_codes): the grid's values averaged
+  // over the leaf's volume (octree/build_grid.h). The physical medium's extinction is sigma_t
+  // times it, the opacity model's alpha becomes 1 - (1 - alpha)^density. Host memory beside the
+  // nodes; empty for a mesh's octree. Not counted in bytes(): see density_bytes().
+  std::vector<float> density;
   uint32_t brick_base = 0;
   double build_seconds = 0.0;
   // Normalisation applied to the mesh: world = (file - file_center) * scale.
@@ -124,6 +130,7 @@ struct Octree {
   }
   size_t bytes() const { return nodes.size() * sizeof(OctreeNode); }           // the node array
   size_t coverage_bytes() const { return coverage.size() * sizeof(uint8_t); }  // 0 when not built
+  size_t density_bytes() const { return density.size() * sizeof(float); }      // 0: a mesh's
   // What the traversal reads (and the renderers upload): the 64-tree, upper levels and bricks.
   size_t traversal_bytes() const { return (upper64.size() + bricks.size()) * sizeof(OctreeBrick); }
   // World-space box of leaf i.

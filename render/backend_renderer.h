@@ -123,12 +123,17 @@ class BackendRenderer final : public Renderer {
     // The physical medium's coverage density, one byte a leaf, when the octree has it.
     typename Device::template Buffer<uint8_t> coverage;
     if (!tree.coverage.empty()) dev_.upload(coverage, tree.coverage, "the leaf coverage");
+    // A volume model's density, one float a leaf (octree/build_grid.h).
+    typename Device::template Buffer<float> density;
+    if (!tree.density.empty()) dev_.upload(density, tree.density, "the leaf densities");
     dev_.synchronize();  // no kernel still reads the arrays about to be released
     nodes_.swap(nodes);
     bricks_.swap(bricks);
     leaf_codes_.swap(leaf_codes);
     coverage_.swap(coverage);
     have_coverage_ = !tree.coverage.empty();
+    density_.swap(density);
+    have_density_ = !tree.density.empty();
     header_ = tree.header;
     brick_base_ = tree.brick_base;
     have_tree_ = true;
@@ -158,6 +163,8 @@ class BackendRenderer final : public Renderer {
       leaf_codes_.swap(leaf_codes);
       coverage_.swap(coverage);
       have_coverage_ = tree.coverage != nullptr;
+      density_.resize(0, "the leaf densities");  // GPU builds are of meshes only
+      have_density_ = false;
       header_ = tree.header;
       brick_base_ = tree.brick_base;
       have_tree_ = true;
@@ -286,14 +293,16 @@ class BackendRenderer final : public Renderer {
  private:
   void check_ready() const {
     OC_CHECK(have_tree_ && have_frame_);
-    if (needs_coverage(scene_) && !have_coverage_)
+    // A volume model's density stands in for the coverage (octree/build_grid.h).
+    if (needs_coverage(scene_) && !have_coverage_ && !have_density_)
       throw Error("coverage density needs an octree built with coverage (rebuild the octree)");
   }
   uint32_t pixels() const { return uint32_t(film_.pixels()); }
   RenderParams params() {
     const OctreeView view{header_, nullptr, bricks_.get(), brick_base_, nodes_.get()};
     return make_render_params(view, cache_valid_ ? cache_.get() : nullptr,
-                              have_coverage_ ? coverage_.get() : nullptr, scene_, camera_, frame_);
+                              have_coverage_ ? coverage_.get() : nullptr,
+                              have_density_ ? density_.get() : nullptr, scene_, camera_, frame_);
   }
   // Only a beauty render of the opacity model with the cache estimator reads the cache: AOVs,
   // shadow rays and the physical medium never build it. Deferred (the viewer builds the cache on
@@ -321,6 +330,7 @@ class BackendRenderer final : public Renderer {
   uint32_t brick_base_ = 0;
   typename Device::template Buffer<uint64_t> leaf_codes_;
   typename Device::template Buffer<uint8_t> coverage_;
+  typename Device::template Buffer<float> density_;  // a volume model's, one a leaf
   typename Device::template Buffer<float> cache_;
   LightCacheBuilder<Device> cache_builder_;  // after dev_
   OctreeHeader header_{};
@@ -329,6 +339,7 @@ class BackendRenderer final : public Renderer {
   FrameSettings frame_{};
   RenderStats stats_{};
   bool have_tree_ = false, have_frame_ = false, cache_valid_ = false, have_coverage_ = false;
+  bool have_density_ = false;
   bool cache_deferred_ = false;
   LightCacheMethod cache_method_ = LightCacheMethod::Stratified;
 };

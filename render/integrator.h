@@ -24,6 +24,10 @@ struct RenderParams {
   OctreeView tree;
   const float* light_cache = nullptr;  // per leaf: mean transmittance to the light (or null)
   const uint8_t* coverage = nullptr;   // per leaf: q / 255 inside the solid (Density::Coverage)
+  // Per leaf: a volume model's density (octree/build_grid.h), or null (a mesh). It scales the
+  // physical medium's sigma_t (whatever Scene::density says) and turns the opacity model's alpha
+  // into 1 - (1 - alpha)^density (docs/method.md, section 1b).
+  const float* density = nullptr;
   Scene scene;
   CameraFrame camera;
   uint32_t seed = 1;
@@ -67,15 +71,24 @@ OC_HD OC_INLINE float hit_sphere(const Scene& s, const Ray& ray, float tmin, flo
   return (t > tmin && t < tmax) ? t : -1.0f;
 }
 
+// A volume model's leaf in the opacity model keeps (1 - alpha)^density of the light
+// (exp2(density log2(1 - alpha)); alpha 1 gives log2 0 = -inf and so 0). A mesh's leaf keeps
+// 1 - alpha, computed by the callers as before.
+OC_HD OC_INLINE float volume_one_minus_alpha(float one_minus_alpha, float density) {
+  return exp2f(density * log2f(one_minus_alpha));
+}
+
 // Counts leaves along a ray; stops early once (1 - alpha)^n falls under the threshold.
 struct TransmittanceVisitor {
   float one_minus_alpha;
   float threshold;
-  uint32_t skip_leaf;  // the leaf a shadow ray starts in (not counted), or ~0u
+  uint32_t skip_leaf;              // the leaf a shadow ray starts in (not counted), or ~0u
+  const float* density = nullptr;  // a volume model's (RenderParams::density), or null
   float transmittance = 1.0f;
   OC_HD bool operator()(uint32_t leaf, float, float, const uint32_t*) {
     if (leaf == skip_leaf) return true;
-    transmittance *= one_minus_alpha;
+    transmittance *=
+        density ? volume_one_minus_alpha(one_minus_alpha, density[leaf]) : one_minus_alpha;
     if (transmittance < threshold) {
       transmittance = 0.0f;
       return false;
@@ -86,7 +99,7 @@ struct TransmittanceVisitor {
 
 OC_HD OC_INLINE LeafExtinction leaf_extinction(const RenderParams& p) {
   return LeafExtinction{p.scene.sigma_t,
-                        p.scene.density == Density::Coverage ? p.coverage : nullptr};
+                        p.scene.density == Density::Coverage ? p.coverage : nullptr, p.density};
 }
 
 // Transmittance from point x to point y through the cloud (and 0 if the sphere or the ground
@@ -131,7 +144,7 @@ OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, co
     traverse<Ray, OpticalDepthVisitor, kOutlinePhysicalSetup>(p.tree, ray, 0.0f, 1.0f, v);
     return v.transmittance();
   } else {
-    TransmittanceVisitor v{1.0f - s.alpha, fmaxf(s.threshold, cutoff), skip_leaf};
+    TransmittanceVisitor v{1.0f - s.alpha, fmaxf(s.threshold, cutoff), skip_leaf, p.density};
     traverse(p.tree, ray, 0.0f, 1.0f, v);
     return v.transmittance;
   }
@@ -166,8 +179,14 @@ struct CompositeVisitor {
                 dot(to_light, to_light);
     }
     const Vec3 c = s.cloud_albedo * s.light_intensity * arrival;
-    radiance += c * (transmittance * s.alpha);
-    transmittance *= 1.0f - s.alpha;
+    if (p->density) {
+      const float keep = volume_one_minus_alpha(1.0f - s.alpha, p->density[leaf]);
+      radiance += c * (transmittance * (1.0f - keep));
+      transmittance *= keep;
+    } else {
+      radiance += c * (transmittance * s.alpha);
+      transmittance *= 1.0f - s.alpha;
+    }
     if (transmittance < s.threshold) {
       transmittance = 0.0f;
       absorbed = true;
@@ -417,7 +436,7 @@ OC_HD OC_INLINE Vec3 render_aov(const RenderParams& p, const Ray& ray) {
     traverse(p.tree, ray, 0.0f, oc_inf(), v);
     return Vec3(depth ? float(v.tau) : transmittance_of(v.tau));
   }
-  TransmittanceVisitor v{1.0f - p.scene.alpha, 0.0f, ~0u};
+  TransmittanceVisitor v{1.0f - p.scene.alpha, 0.0f, ~0u, p.density};
   traverse(p.tree, ray, 0.0f, oc_inf(), v);
   return Vec3(v.transmittance);
 }

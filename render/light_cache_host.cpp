@@ -18,7 +18,9 @@ std::optional<std::vector<float>> compute_light_cache_on_cpu(const Octree& tree,
   LightCacheBuilder<CpuDevice> builder(dev);
   FrameSettings frame;
   frame.seed = seed;
-  RenderParams p = make_render_params(tree.view(), nullptr, nullptr, scene, Camera{}, frame);
+  RenderParams p = make_render_params(tree.view(), nullptr, nullptr,
+                                      tree.density.empty() ? nullptr : tree.density.data(), scene,
+                                      Camera{}, frame);
   p.light_cache = nullptr;
   std::vector<float> cache(tree.header.leaf_count, 0.0f);
   LightCacheControl control = ctl;

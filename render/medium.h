@@ -91,7 +91,9 @@ OC_HD OC_INLINE double dmax_nn(double a, double b) {
 struct LeafExtinction {
   float sigma_t;
   const uint8_t* coverage;  // per leaf, q / 255 of the leaf inside the solid; null: uniform
+  const float* density;     // per leaf, a volume model's density (octree/build_grid.h); or null
   OC_HD double operator()(uint32_t leaf) const {
+    if (density) return double(sigma_t) * double(density[leaf]);
     return coverage ? double(sigma_t) * (double(coverage[leaf]) * (1.0 / 255.0)) : double(sigma_t);
   }
 };

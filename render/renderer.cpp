@@ -29,7 +29,8 @@ BackendMemory backend_memory(const Octree& tree, const Scene& scene, const Frame
   const uint64_t coverage =
       on_device ? (tree.device->coverage ? tree.header.leaf_count : 0) : tree.coverage.size();
   const uint64_t upper = on_device ? tree.device->upper64_count : tree.upper64.size();
-  m.octree = (upper + bricks) * sizeof(OctreeBrick) + codes * sizeof(uint64_t) + coverage;
+  m.octree = (upper + bricks) * sizeof(OctreeBrick) + codes * sizeof(uint64_t) + coverage +
+             tree.density.size() * sizeof(float);
   const uint64_t pixels = uint64_t(frame.width) * uint64_t(frame.band_rows());
   m.film = pixels * (kFilmSlots * sizeof(double) + 4u);
   if (frame.aov == Aov::Beauty && reads_light_cache(scene))
@@ -38,12 +39,13 @@ BackendMemory backend_memory(const Octree& tree, const Scene& scene, const Frame
 }
 
 RenderParams make_render_params(const OctreeView& tree, const float* light_cache,
-                                const uint8_t* coverage, const Scene& scene, const Camera& camera,
-                                const FrameSettings& frame) {
+                                const uint8_t* coverage, const float* density, const Scene& scene,
+                                const Camera& camera, const FrameSettings& frame) {
   RenderParams p;
   p.tree = tree;
   p.light_cache = reads_light_cache(scene) ? light_cache : nullptr;
   p.coverage = coverage;
+  p.density = density;
   p.scene = scene;
   p.camera = make_camera_frame(camera, frame.width, frame.height);
   p.seed = frame.seed;

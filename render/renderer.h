@@ -130,8 +130,8 @@ std::unique_ptr<Renderer> make_cpu_renderer();
 // Builds the RenderParams both backends pass to their kernels. coverage: per leaf, in the
 // backend's memory, or null (the octree was built without it).
 RenderParams make_render_params(const OctreeView& tree, const float* light_cache,
-                                const uint8_t* coverage, const Scene& scene, const Camera& camera,
-                                const FrameSettings& frame);
+                                const uint8_t* coverage, const float* density, const Scene& scene,
+                                const Camera& camera, const FrameSettings& frame);
 
 // Whether a scene's beauty render reads the per-leaf light cache: the opacity model with the
 // cache estimator.

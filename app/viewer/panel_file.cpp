@@ -39,8 +39,9 @@ void file_section(const FileInfo& info, FileActions& a) {
   }
   if (offer) ImGui::SetKeyboardFocusHere();
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.7f);
-  const bool enter = ImGui::InputTextWithHint("##open", "model path (.obj, .ply, .ply.gz)", path,
-                                              sizeof path, ImGuiInputTextFlags_EnterReturnsTrue);
+  const bool enter =
+      ImGui::InputTextWithHint("##open", "model path (.obj, .ply, .ply.gz, .vdb, .nvdb)", path,
+                               sizeof path, ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
   if ((ImGui::Button("Open") || enter) && path[0] != '\0') a.open_path = path;
   if (ImGui::Button("Reload (F5)")) a.reload = true;

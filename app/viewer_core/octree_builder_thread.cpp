@@ -5,6 +5,7 @@
 
 #include "app/render_plan.h"
 #include "base/check.h"
+#include "octree/build_grid.h"
 #include "octree/resolution_budget.h"
 
 namespace oc {
@@ -98,15 +99,20 @@ BuildResult OctreeBuilderThread::execute(const BuildRequest& r, uint64_t id) {
       set_stage("loading mesh");
       // Never blocks on a FIFO or a device (refused at once) and never reads or allocates past
       // the memory budget: a bad drop leaves the old model rendering, its message shown.
-      out.mesh =
-          std::make_shared<const Mesh>(load_mesh(r.model_path, read_limits_for_budget(memory_mb)));
+      out.mesh = std::make_shared<const Mesh>(
+          load_mesh(r.model_path, read_limits_for_budget(memory_mb), GridSelection{r.grid_name}));
       out.loaded_mesh = true;
-      set_stage("finding the finest resolution within the budget");
-      const NormalizedMesh nm = normalize_mesh(*out.mesh);
-      const double octree_mb = octree_budget_mb(r, memory_mb, *out.mesh);
-      out.finest_shell = finest_resolution_within_budget(nm, Fill::Shell, octree_mb);
-      progress_ = 0.5f;
-      out.finest_solid = finest_resolution_within_budget(nm, Fill::Solid, octree_mb);
+      if (out.mesh->grid) {
+        // A volume's finest leaf is its voxel (octree/build_grid.h): the slider stops there.
+        out.finest_shell = out.finest_solid = grid_frame(*out.mesh, 0.0, false).voxel_world;
+      } else {
+        set_stage("finding the finest resolution within the budget");
+        const NormalizedMesh nm = normalize_mesh(*out.mesh);
+        const double octree_mb = octree_budget_mb(r, memory_mb, *out.mesh);
+        out.finest_shell = finest_resolution_within_budget(nm, Fill::Shell, octree_mb);
+        progress_ = 0.5f;
+        out.finest_solid = finest_resolution_within_budget(nm, Fill::Solid, octree_mb);
+      }
     } else {
       out.mesh = r.mesh;
     }
@@ -116,6 +122,8 @@ BuildResult OctreeBuilderThread::execute(const BuildRequest& r, uint64_t id) {
     options.resolution = r.resolution;
     options.fill = r.fill;
     options.coverage = r.coverage;
+    options.resolution_from_grid = r.resolution_from_grid && out.loaded_mesh;
+    options.grid_name = r.grid_name;
     options.max_octree_mb = octree_budget_mb(r, memory_mb, *out.mesh);
     if (options.max_octree_mb < r.max_octree_mb)
       options.budget_note = "what --max-memory-mb leaves after the mesh";

@@ -29,6 +29,10 @@ struct BuildRequest {
   size_t max_wire_boxes = 4u << 20;  // cap for the wireframe's boxes (16 bytes each)
   // Build on the GPU (the CUDA renderer draws it): app/backend_octree.h, the CPU as fallback.
   bool gpu_build = false;
+  // A volume model (.vdb, .nvdb): build at the grid's own voxel size (a model just loaded), and
+  // which grid to read (empty: 'density', else the only float grid).
+  bool resolution_from_grid = false;
+  std::string grid_name;
 };
 
 struct BuildResult {

@@ -5,6 +5,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "octree/build_grid.h"
+
 namespace oc {
 
 ViewerModel::ViewerModel(std::string start_model, double max_octree_mb, double max_memory_mb)
@@ -23,6 +25,8 @@ void ViewerModel::request_build(const std::string& model_path, const ViewSetting
   r.max_octree_mb = max_octree_mb_;
   r.max_memory_mb = max_memory_mb_;
   r.gpu_build = gpu_build_;
+  // A volume just opened is shown at its own voxel size first.
+  r.resolution_from_grid = !model_path.empty() && is_volume_path(model_path);
   builder_.start(std::move(r));
 }
 
@@ -137,8 +141,9 @@ std::optional<BuildForecast> ViewerModel::forecast(const ViewSettings& settings)
   if (tree_info_.present && settings.resolution == tree_info_.resolution &&
       settings.fill == tree_info_.fill)
     return std::nullopt;
+  const bool volume = mesh_->grid != nullptr;
   if (forecast_mesh_ != mesh_) {
-    forecast_nm_ = normalize_mesh(*mesh_);
+    forecast_nm_ = volume ? NormalizedMesh{} : normalize_mesh(*mesh_);
     forecast_mesh_ = mesh_;
   }
   BuildOptions o;
@@ -147,7 +152,12 @@ std::optional<BuildForecast> ViewerModel::forecast(const ViewSettings& settings)
   o.max_octree_mb = max_octree_mb_;
   OctreeEstimate e;
   try {
-    e = estimate_octree(forecast_nm_, o);
+    if (volume) {
+      const GridFrame gf = grid_frame(*mesh_, 0.0, false);
+      e = estimate_grid_octree(gf, grid_resolution(gf, o));
+    } else {
+      e = estimate_octree(forecast_nm_, o);
+    }
   } catch (const Error&) {
     return std::nullopt;  // an invalid resolution: the build says why
   }

@@ -56,6 +56,29 @@ def run(cmd, log):
     return p.stdout, wall
 
 
+def upsample_vdb(src, dst, k):
+    # The grid of src ('density') with every voxel cut into k^3 voxels of its value, same world
+    # placement: Cycles interpolates a grid trilinearly, octocloud holds a leaf's density
+    # constant, and k^3 copies confine the interpolation to bands of one fine voxel around each
+    # face (a ray crossing a band integrates the same optical depth as the step to first order).
+    import pyopenvdb as vdb
+    g = vdb.read(src, "density")
+    lo, hi = g.evalActiveVoxelBoundingBox()
+    a = np.zeros(tuple(hi[i] - lo[i] + 1 for i in range(3)), np.float32)
+    g.copyToArray(a, ijk=lo)
+    b = np.repeat(np.repeat(np.repeat(a, k, 0), k, 1), k, 2)
+    v = g.transform.voxelSize()[0]
+    t = g.transform.indexToWorld((0, 0, 0))  # voxel (0, 0, 0)'s centre
+    f = vdb.FloatGrid()
+    f.name = "density"
+    f.copyFromArray(b, ijk=(lo[0] * k, lo[1] * k, lo[2] * k), tolerance=0)
+    xf = vdb.createLinearTransform(voxelSize=v / k)
+    xf.translate(tuple(t[i] - v / 2 + v / (2 * k) for i in range(3)))
+    f.transform = xf
+    f.gridClass = vdb.GridClass.FOG_VOLUME
+    vdb.write(dst, grids=[f])
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--scene", required=True)
@@ -68,10 +91,30 @@ def main():
     ap.add_argument("--work", default="/tmp/oc-blender")
     ap.add_argument("--json", help="also write the figures here")
     ap.add_argument("--target", type=float, default=1e-4, help="relMSE for the time-to estimate")
+    ap.add_argument("--upsample", type=int, default=4,
+                    help="a volume for Cycles: each leaf cut into K^3 voxels (see upsample_vdb)")
+    ap.add_argument("--volume-step-rate", type=float, default=0.25,
+                    help="Cycles' volume step rate for a volume (in voxels of the upsampled grid)")
+    ap.add_argument("--sigma-t", type=float, help="override the scene's sigma_t (both renderers)")
+    ap.add_argument("--model", help="override the scene's model (both renderers)")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     with open(a.scene) as f:
         scene = json.load(f)
+    if a.sigma_t is not None or a.model:
+        # A copy of the scene with the overrides, beside the original (relative model paths).
+        if a.sigma_t is not None:
+            scene["cloud"]["sigma_t"] = a.sigma_t
+        if a.model:
+            scene["model"] = os.path.relpath(os.path.abspath(a.model),
+                                             os.path.dirname(os.path.abspath(a.scene)))
+        tag = "%s-%s-st%g" % (os.path.splitext(os.path.basename(a.scene))[0],
+                              os.path.splitext(os.path.basename(scene["model"]))[0],
+                              scene["cloud"]["sigma_t"])
+        alt = os.path.join(os.path.dirname(os.path.abspath(a.scene)), "." + tag + ".json")
+        with open(alt, "w") as f:
+            json.dump(scene, f)
+        a.scene = alt
     seeds = [int(s) for s in a.seeds.split(",")]
     name = os.path.splitext(os.path.basename(a.scene))[0]
     size = ["--size", a.size] if a.size else []
@@ -91,6 +134,24 @@ def main():
     else:
         boundary = None
 
+    # A volume model, or a mesh with coverage density: the cloud is heterogeneous, so Cycles gets
+    # the octree's own leaves and densities as a grid (export-leaves --out .vdb, in octocloud's
+    # world frame), upsampled.
+    volume = None
+    if model and (model.endswith(".vdb") or model.endswith(".nvdb") or
+                  scene.get("cloud", {}).get("density") == "coverage"):
+        leaves = os.path.join(a.work, name + "-leaves.vdb")
+        cmd = [a.octocloud, "export-leaves", "--model", model, "--out", leaves]
+        if "resolution" in scene:
+            cmd += ["--res", repr(float(scene["resolution"]))]
+        if "fill" in scene:
+            cmd += ["--fill", scene["fill"]]
+        if scene.get("cloud", {}).get("density") == "coverage":
+            cmd += ["--density", "coverage"]
+        run(cmd, os.path.join(a.work, name + "-export-vdb.log"))
+        volume = os.path.join(a.work, name + "-leaves-x%d.vdb" % a.upsample)
+        upsample_vdb(leaves, volume, a.upsample)
+
     rows = []
     for n in (int(v) for v in a.spp.split(",")):
         img = {"oc": [], "cy": []}
@@ -107,7 +168,9 @@ def main():
             cmd = [a.blender, "-b", "--factory-startup", "--python",
                    os.path.join(HERE, "cycles_scene.py"), "--", "--scene", a.scene, "--out", out,
                    "--spp", str(n), "--seed", str(s), "--threads", str(a.threads)]
-            if boundary:
+            if volume:
+                cmd += ["--volume", volume, "--volume-step-rate", str(a.volume_step_rate)]
+            elif boundary:
                 cmd += ["--boundary", boundary]
             if a.size:
                 cmd += ["--size", a.size]
@@ -130,6 +193,8 @@ def main():
         row["target"] = a.target
         for k, e in (("oc", noise_o), ("cycles", noise_c)):
             row[k + "_seconds_to_target"] = row[k + "_seconds"] * e / a.target
+        if volume:
+            row["cycles_volume"] = {"upsample": a.upsample, "volume_step_rate": a.volume_step_rate}
         rows.append(row)
         print("%-8s %5d spp %dx%d  cross %.3e  noise oc %.3e cycles %.3e  excess %.2f  bias^2 %+.1e  "
               "mean ratio oc/cycles %s  seconds oc %.2f cycles %.2f  (to relMSE %.0e: oc %.3g s, "

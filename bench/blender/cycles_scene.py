@@ -56,7 +56,12 @@ def args_after_dashes():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     ap = argparse.ArgumentParser(prog="cycles_scene.py")
     ap.add_argument("--scene", required=True)
-    ap.add_argument("--boundary", help="export-leaves --boundary OBJ (needed for a physical cloud)")
+    ap.add_argument("--boundary", help="export-leaves --boundary OBJ (a physical cloud of a mesh)")
+    ap.add_argument("--volume",
+                    help="a .vdb float grid 'density' in octocloud's world frame (export-leaves "
+                         "--out x.vdb, upsampled by compare.py): a heterogeneous physical cloud")
+    ap.add_argument("--volume-step-rate", type=float, default=0.25,
+                    help="Cycles' volume step rate for --volume (smaller: finer ray marching)")
     ap.add_argument("--out", required=True, help=".exr or .pfm (linear float)")
     ap.add_argument("--spp", type=int, required=True)
     ap.add_argument("--threads", type=int, default=0, help="0: all cores")
@@ -209,6 +214,41 @@ def read_boundary_obj(path):
     return verts, faces
 
 
+def add_volume_cloud(c, path, step_rate):
+    # The grid in octocloud's world frame as a Volume object, turned into Blender's frame by the
+    # axis map (x, y, z) -> (x, -z, y) (a rotation of +90 degrees about x). Its density
+    # attribute times sigma_t feeds the same Scatter + Absorption pair as the homogeneous cloud,
+    # so the extinction is sigma_t * density and the albedo the scene's. Cycles ray-marches a
+    # heterogeneous volume; its step is the voxel size times step_rate (scene volume_step_rate).
+    sigma_t = float(c["sigma_t"])
+    albedo = c.get("albedo", [1.0, 1.0, 1.0])
+    vol = bpy.data.volumes.load(os.path.abspath(path))
+    o = bpy.data.objects.new("cloud", vol)
+    bpy.context.scene.collection.objects.link(o)
+    o.rotation_euler = (math.pi / 2.0, 0.0, 0.0)
+    m, nt, out = node_material("cloud")
+    info = nt.nodes.new("ShaderNodeVolumeInfo")
+    mul = nt.nodes.new("ShaderNodeMath")
+    mul.operation = "MULTIPLY"
+    mul.inputs[1].default_value = sigma_t
+    nt.links.new(info.outputs["Density"], mul.inputs[0])
+    sc = nt.nodes.new("ShaderNodeVolumeScatter")
+    sc.inputs["Color"].default_value = rgba(albedo)
+    sc.inputs["Anisotropy"].default_value = float(c.get("g", 0.0))
+    ab = nt.nodes.new("ShaderNodeVolumeAbsorption")
+    ab.inputs["Color"].default_value = rgba(albedo)
+    nt.links.new(mul.outputs[0], sc.inputs["Density"])
+    nt.links.new(mul.outputs[0], ab.inputs["Density"])
+    add = nt.nodes.new("ShaderNodeAddShader")
+    nt.links.new(sc.outputs[0], add.inputs[0])
+    nt.links.new(ab.outputs[0], add.inputs[1])
+    nt.links.new(add.outputs[0], out.inputs["Volume"])
+    vol.materials.append(m)
+    bpy.context.scene.cycles.volume_step_rate = step_rate
+    bpy.context.scene.cycles.volume_max_steps = 4096
+    return o
+
+
 def add_cloud(c, boundary):
     model = c.get("model", "report")
     if model == "report":
@@ -353,7 +393,10 @@ def main():
         add_ground(s["ground"])
     if s["sphere"] is not None:
         add_sphere(s["sphere"], a.sphere_segments)
-    cloud = add_cloud(s["cloud"], a.boundary)
+    if a.volume:
+        cloud = add_volume_cloud(s["cloud"], a.volume, a.volume_step_rate)
+    else:
+        cloud = add_cloud(s["cloud"], a.boundary)
     add_light(s["light"])
     add_camera(s["camera"], width, height)
 

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 
 #include "../common/exact_oracle.h"
 #include "../common/exact_rays.h"
@@ -18,6 +19,7 @@
 #include "app/image_io.h"
 #include "app/render_job.h"
 #include "base/check.h"
+#include "octree/build_grid.h"
 #include "render/cuda/cuda_renderer.h"
 #include "render/cuda/trace_rays.h"
 #include "render/renderer.h"
@@ -173,10 +175,10 @@ RenderJob small_job(Aov aov, LightEstimator est, bool jitter) {
   return job;
 }
 
-void render_both(const RenderJob& job, uint32_t spp, std::vector<float>& cpu,
-                 std::vector<float>& gpu, double& dropped) {
-  const Mesh mesh = load_mesh(job.model);
-  const Octree tree = build_octree(mesh, job.build);
+// The same octree and frame on the CPU and the GPU, spp samples in passes of 4: both means.
+// Returns the samples both films dropped.
+double render_tree_both(const Octree& tree, const RenderJob& job, uint32_t spp,
+                        std::vector<float>& cpu, std::vector<float>& gpu) {
   auto c = make_cpu_renderer();
   auto g = make_cuda_renderer();
   for (Renderer* r : {c.get(), g.get()}) {
@@ -186,7 +188,13 @@ void render_both(const RenderJob& job, uint32_t spp, std::vector<float>& cpu,
   }
   c->film().read_mean(cpu);
   g->film().read_mean(gpu);
-  dropped = g->film().dropped_samples() + c->film().dropped_samples();
+  return g->film().dropped_samples() + c->film().dropped_samples();
+}
+
+void render_both(const RenderJob& job, uint32_t spp, std::vector<float>& cpu,
+                 std::vector<float>& gpu, double& dropped) {
+  const Mesh mesh = load_mesh(job.model);
+  dropped = render_tree_both(build_octree(mesh, job.build), job, spp, cpu, gpu);
 }
 
 TEST(GpuRender, CountAovIdenticalToCpu) {
@@ -329,6 +337,72 @@ TEST(GpuRender, PhysicalBeautyAgreesFarUnderTheNoise) {
   }
 }
 
+// A volume model (octree/build_grid.h) on both backends: its per-leaf density uploaded with the
+// octree and read by both models. The volume is a soft ball of voxels made here (density falling
+// off towards its edge), or the baked smoke when assets/smoke-0012.vdb is there
+// (scripts/make-smoke-vdb.sh), at its own voxel size and coarser (the box filter).
+Mesh volume_ball() {
+  auto g = std::make_shared<DensityGrid>();
+  g->name = "density";
+  g->voxel_size = 0.1;
+  for (int x = -12; x <= 12; ++x)
+    for (int y = -12; y <= 12; ++y)
+      for (int z = -12; z <= 12; ++z) {
+        const double r = std::sqrt(double(x * x + y * y + z * z)) / 12.0;
+        if (r > 1.0) continue;
+        g->voxels.push_back({x, y, z});
+        g->values.push_back(float(2.0 * (1.0 - r * r) * (1.0 + 0.5 * std::sin(0.9 * x + 0.4 * y))));
+      }
+  Mesh m;
+  m.source = "volume ball";
+  m.grid = g;
+  return m;
+}
+
+TEST(GpuRender, VolumeModelAgreesWithCpu) {
+  REQUIRE_GPU();
+  std::vector<std::pair<std::string, Mesh>> models;
+  models.emplace_back("ball", volume_ball());
+  const std::string smoke = test::asset("smoke-0012.vdb");
+  if (std::filesystem::exists(smoke)) models.emplace_back("smoke", load_mesh(smoke));
+  for (const auto& [name, mesh] : models)
+    for (double coarser : {1.0, 2.5}) {
+      BuildOptions o;
+      o.resolution_from_grid = coarser == 1.0;
+      o.resolution = grid_frame(mesh, 0.0, false).voxel_world * coarser;
+      const Octree tree = build_octree(mesh, o);
+      ASSERT_FALSE(tree.density.empty());
+      for (CloudModel model : {CloudModel::Physical, CloudModel::OpacityPerLeaf}) {
+        RenderJob job = model == CloudModel::Physical
+                            ? physical_job(Aov::Beauty, Density::Uniform)
+                            : small_job(Aov::Beauty, LightEstimator::ShadowRays, true);
+        job.scene.sphere = false;
+        job.scene.alpha = 0.3f;
+        // Optical depth (physical) and transmittance (report model): to rounding.
+        job.frame.aov = model == CloudModel::Physical ? Aov::OpticalDepth : Aov::Transmittance;
+        std::vector<float> cpu, gpu, cpu2, gpu2;
+        EXPECT_EQ(render_tree_both(tree, job, 4, cpu, gpu), 0.0);
+        double worst = 0.0;
+        for (size_t i = 0; i < cpu.size(); ++i)
+          worst = std::max(worst, double(std::fabs(cpu[i] - gpu[i])) /
+                                      std::max(1e-6, double(std::fabs(cpu[i]))));
+        EXPECT_LT(worst, 1e-5) << name << " model " << int(model) << " x" << coarser;
+        // Beauty: far under the noise.
+        job.frame.aov = Aov::Beauty;
+        EXPECT_EQ(render_tree_both(tree, job, 32, cpu, gpu), 0.0);
+        job.frame.seed = 991;
+        EXPECT_EQ(render_tree_both(tree, job, 32, cpu2, gpu2), 0.0);
+        const double diff = relative_mse(gpu, cpu), noise = relative_mse(cpu2, cpu);
+        EXPECT_GT(noise, 0.0);
+        EXPECT_LT(diff, noise * 0.01) << name << " model " << int(model) << " x" << coarser;
+        std::printf(
+            "[ info     ] volume %s x%.1f, %s: %u leaves, CPU-GPU relMSE %.3g, noise %.3g\n",
+            name.c_str(), coarser, model == CloudModel::Physical ? "physical" : "report",
+            tree.header.leaf_count, diff, noise);
+      }
+    }
+}
+
 // The defect once seen in the CUDA backend: with several samples looped inside one thread, about
 // 1 pixel in 200 of the shadow-ray image differed from the CPU (BENCHMARKS.md, "Consistency").
 // Every sample's value is compared here, bit for bit: looped against one sample a thread, each
@@ -338,7 +412,7 @@ TEST(GpuRender, LoopedSamplesEqualFreshThreads) {
   RenderJob job = small_job(Aov::Beauty, LightEstimator::ShadowRays, true);
   const Octree tree = build_octree(load_mesh(job.model), job.build);
   const RenderParams params =
-      make_render_params(tree.view(), nullptr, nullptr, job.scene, job.camera, job.frame);
+      make_render_params(tree.view(), nullptr, nullptr, nullptr, job.scene, job.camera, job.frame);
   const uint32_t first = 3, samples = 16;
   const uint32_t pixels = uint32_t(job.frame.width * job.frame.height);
   std::vector<float> cpu(size_t(pixels) * samples * 3);

@@ -15,6 +15,7 @@
 #include <set>
 #include <thread>
 
+#include "app/grid_export.h"
 #include "app/viewer_core/frame_scheduler.h"
 #include "app/viewer_core/octree_builder_thread.h"
 #include "app/viewer_core/render_inputs.h"
@@ -366,6 +367,50 @@ TEST(OctreeBuilderThread, LoadsBuildsAndReportsLimits) {
   EXPECT_LT(res.finest_shell, 0.05);
   EXPECT_GE(res.finest_solid, res.finest_shell);
   EXPECT_FALSE(b.poll().has_value());  // delivered once
+}
+
+// A volume opened in the viewer (File -> Open, drag and drop): built at its own voxel size, the
+// slider's finest stop at that size, a coarser rebuild from the kept grid, a finer one refused.
+TEST(OctreeBuilderThread, VolumeModelsBuildAtTheirVoxelSize) {
+  const std::string dir = std::filesystem::temp_directory_path() /
+                          ("octocloud-viewer-volume-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string nvdb = dir + "/bunny.nvdb";
+  {
+    BuildOptions o;
+    o.resolution = 0.04;
+    o.fill = Fill::Solid;
+    const Octree t = build_octree(load_mesh(kBunny), o);
+    write_leaves_nanovdb(nvdb, t, export_values(t, ExportDensity::One));
+  }
+  OctreeBuilderThread b;
+  BuildRequest r;
+  r.model_path = nvdb;
+  r.resolution = 0.02;  // the bunny's: finer than this grid's voxels, so not read
+  r.resolution_from_grid = true;
+  b.start(r);
+  BuildResult res = wait_for(b);
+  ASSERT_TRUE(res.error.empty()) << res.error;
+  ASSERT_TRUE(res.tree && res.mesh && res.mesh->grid);
+  const double voxel = res.tree->header.resolution;
+  // The leaves' box (wider than the mesh's by up to a leaf) is scaled to largest side 1.
+  EXPECT_LE(voxel, 0.04);
+  EXPECT_GT(voxel, 0.03);
+  EXPECT_EQ(res.finest_shell, voxel);
+  EXPECT_EQ(res.finest_solid, voxel);
+  EXPECT_EQ(res.tree->density.size(), res.tree->header.leaf_count);
+  BuildRequest again;
+  again.mesh = res.mesh;
+  again.resolution = voxel * 2.0;
+  b.start(again);
+  res = wait_for(b);
+  ASSERT_TRUE(res.error.empty()) << res.error;
+  EXPECT_EQ(res.tree->header.resolution, voxel * 2.0);
+  again.resolution = voxel * 0.5;
+  b.start(again);
+  res = wait_for(b);
+  EXPECT_NE(res.error.find("finer than the grid's voxel size"), std::string::npos) << res.error;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(OctreeBuilderThread, RebuildsFromTheMeshAndRefusesOverBudget) {

@@ -813,7 +813,7 @@ TEST(MeshLoadErrors, UnknownExtension) {
   TempDir dir;
   for (const char* name : {"mesh.stl", "mesh.ply.zip", "mesh", "mesh.gz", "obj", "mesh.plygz"}) {
     SCOPED_TRACE(name);
-    EXPECT_LOAD_ERROR(dir.write(name, kTetraAscii), "unsupported mesh format",
+    EXPECT_LOAD_ERROR(dir.write(name, kTetraAscii), "unsupported model format",
                       ".obj, .ply, .ply.gz");
   }
 }

@@ -1,0 +1,296 @@
+// Volume model -> sparse octree with a density a leaf (octree/build_grid.h states the rules).
+#include "octree/build_grid.h"
+
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <unordered_map>
+
+#include "base/check.h"
+#include "octree/morton.h"
+
+namespace oc {
+
+namespace {
+
+constexpr double kNativeTolerance = 1e-6;  // relative: a resolution this close is the voxel size
+constexpr double kMinOverlap = 1e-9;       // of a voxel's edge: less is rounding at a shared face
+
+void throw_if_cancelled(const std::atomic<bool>* cancel) {
+  if (cancel && cancel->load(std::memory_order_relaxed)) throw Error("octree build cancelled");
+}
+
+std::string mib(double bytes) {
+  std::ostringstream s;
+  s.precision(bytes < 10 * 1048576.0 ? 2 : 0);
+  s << std::fixed << bytes / 1048576.0 << " MiB";
+  return s.str();
+}
+
+// The world position of voxel index 0's minimum corner (W0 of the notes), per axis.
+Vec3d grid_origin_world(const DensityGrid& g, const GridFrame& f) {
+  return (g.corner - f.center) * f.scale;
+}
+
+// The placement of the root for leaf edge r: depth, minimum corner, and (native resolution
+// only) the integer offset from voxel index to cell index.
+struct RootPlacement {
+  uint32_t depth = 0;
+  Vec3d root_min{};
+  int64_t offset[3] = {0, 0, 0};
+};
+
+RootPlacement place_root(const DensityGrid& g, const GridFrame& f, double r, bool native) {
+  const Vec3d w0 = grid_origin_world(g, f);
+  for (uint32_t d = 0; d <= uint32_t(kMaxOctreeDepth); ++d) {
+    const double root_size = std::ldexp(r, int(d));
+    const double half = 0.5 * root_size;
+    RootPlacement p;
+    p.depth = d;
+    p.root_min = Vec3d(-half);
+    const int64_t cells = int64_t(1) << d;
+    bool fits = true;
+    for (int k = 0; k < 3 && fits; ++k) {
+      if (native) {
+        // Cell coordinate of voxel 0's minimum face in the centred root; a whole number (within
+        // rounding) needs no shift, else the root moves by the fraction so faces are cell planes.
+        const double base = w0[k] / r + half / r;
+        const double nearest = std::round(base);
+        int64_t off;
+        if (std::fabs(base - nearest) < 1e-9) {
+          off = int64_t(nearest);
+        } else {
+          off = int64_t(std::floor(base));
+          p.root_min[k] = -half + (base - double(off)) * r;
+        }
+        p.offset[k] = off;
+        fits = int64_t(f.lo[k]) + off >= 0 && int64_t(f.hi[k]) + off < cells;
+      } else {
+        const double lo = w0[k] + double(f.lo[k]) * f.voxel_world;
+        const double hi = w0[k] + double(int64_t(f.hi[k]) + 1) * f.voxel_world;
+        fits = lo >= -half && hi <= half;
+      }
+    }
+    if (fits) return p;
+  }
+  std::ostringstream s;
+  s << "the grid does not fit an octree of " << kMaxOctreeDepth << " levels at resolution " << r
+    << " (it lies too far from the origin for --keep-units, or the resolution is too fine)";
+  throw Error(s.str());
+}
+
+}  // namespace
+
+GridFrame grid_frame(const Mesh& mesh, double cutoff, bool keep_units) {
+  OC_CHECK(mesh.grid != nullptr);
+  const DensityGrid& g = *mesh.grid;
+  if (!std::isfinite(cutoff)) throw Error("--density-cutoff must be a finite number");
+  GridFrame f;
+  for (int k = 0; k < 3; ++k) {
+    f.lo[k] = INT32_MAX;
+    f.hi[k] = INT32_MIN;
+  }
+  for (size_t i = 0; i < g.voxels.size(); ++i) {
+    if (!(double(g.values[i]) > cutoff)) continue;
+    ++f.voxels;
+    for (int k = 0; k < 3; ++k) {
+      f.lo[k] = std::min(f.lo[k], g.voxels[i][k]);
+      f.hi[k] = std::max(f.hi[k], g.voxels[i][k]);
+    }
+  }
+  if (f.voxels == 0) {
+    std::ostringstream s;
+    s << mesh.source << ": no voxel of grid '" << g.name << "' has a density above the cutoff "
+      << cutoff << " (" << g.voxels.size() << " active voxels)";
+    throw Error(s.str());
+  }
+  const double v = g.voxel_size;
+  Vec3d lo, hi;
+  double extent = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = g.corner[k] + double(f.lo[k]) * v;
+    hi[k] = g.corner[k] + (double(f.hi[k]) + 1.0) * v;
+    extent = std::max(extent, hi[k] - lo[k]);
+  }
+  if (keep_units) {
+    f.center = Vec3d(0.0);
+    f.scale = 1.0;
+  } else {
+    f.center = (lo + hi) * 0.5;
+    f.scale = 1.0 / extent;
+  }
+  f.voxel_world = v * f.scale;
+  if (!std::isfinite(f.voxel_world) || !(f.voxel_world > 0.0))
+    throw Error(mesh.source + ": the grid's voxel size cannot be placed in world units");
+  return f;
+}
+
+double grid_resolution(const GridFrame& f, const BuildOptions& opt) {
+  if (opt.resolution_from_grid) return f.voxel_world;
+  const double r = opt.resolution;
+  if (!std::isfinite(r) || !(r > 0.0)) {
+    std::ostringstream s;
+    s << "resolution must be a positive finite number, got " << r;
+    throw Error(s.str());
+  }
+  if (std::fabs(r - f.voxel_world) <= kNativeTolerance * f.voxel_world) return f.voxel_world;
+  if (r < f.voxel_world) {
+    std::ostringstream s;
+    s.precision(9);
+    s << "resolution " << r << " is finer than the grid's voxel size " << f.voxel_world
+      << " (world units): use --res " << f.voxel_world << " (the grid's own) or coarser";
+    throw Error(s.str());
+  }
+  return r;
+}
+
+OctreeEstimate estimate_grid_octree(const GridFrame& f, double r) {
+  OctreeEstimate e;
+  const double n = double(f.voxels);
+  const bool native = std::fabs(r - f.voxel_world) <= kNativeTolerance * f.voxel_world;
+  double box = 1.0;
+  for (int k = 0; k < 3; ++k)
+    box *= std::ceil((double(f.hi[k]) - double(f.lo[k]) + 1.0) * f.voxel_world / r) + 1.0;
+  const double leaves = native ? n : std::min(n * 8.0, box);
+  e.leaves = uint64_t(std::min(leaves, 1.8e19));
+  // Leaf codes (8), densities (4), nodes (at most one a leaf, 8), the light cache (4); the sort's
+  // copy of the codes at native resolution, the accumulation map's entries (about 64) when coarser.
+  const double bytes = leaves * (8.0 + 4.0 + 8.0 + 4.0) + (native ? n * 12.0 : leaves * 64.0);
+  e.bytes = uint64_t(std::min(bytes, 1.8e19));
+  e.root_size = r;
+  return e;
+}
+
+Octree build_octree_from_grid(const Mesh& mesh, const BuildOptions& opt) {
+  const auto t_start = std::chrono::steady_clock::now();
+  validate_mesh(mesh);
+  if (!(opt.max_octree_mb > 0.0)) throw Error("the octree memory budget must be positive");
+  const DensityGrid& g = *mesh.grid;
+  const GridFrame f = grid_frame(mesh, opt.density_cutoff, opt.keep_units);
+  const double r = grid_resolution(f, opt);
+  const bool native = r == f.voxel_world;
+  const double budget = opt.max_octree_mb * 1048576.0;
+  const OctreeEstimate est = estimate_grid_octree(f, r);
+  if (double(est.bytes) > budget) {
+    std::ostringstream s;
+    s.precision(6);
+    s << mesh.source << ": resolution " << r << " needs an estimated " << mib(double(est.bytes))
+      << " (~" << est.leaves << " leaves from " << f.voxels << " voxels), over the octree memory "
+      << "budget of " << mib(budget);
+    if (!opt.budget_note.empty()) s << " (" << opt.budget_note << ")";
+    for (int j = 1; j <= 80; ++j) {
+      const double rj = r * std::pow(2.0, j / 8.0);
+      if (double(estimate_grid_octree(f, rj).bytes) <= budget) {
+        s << "; the finest resolution that fits is --res " << rj;
+        break;
+      }
+    }
+    throw Error(s.str());
+  }
+  const RootPlacement root = place_root(g, f, r, native);
+  if (opt.on_estimate) {
+    OctreeEstimate e = est;
+    e.depth = root.depth;
+    e.root_size = std::ldexp(r, int(root.depth));
+    opt.on_estimate(e);
+  }
+  Octree tree;
+  tree.fill = Fill::Solid;  // a volume's leaves are its voxels, interior included
+  tree.file_center = f.center;
+  tree.scale = f.scale;
+  OctreeHeader& h = tree.header;
+  h.depth = root.depth;
+  h.resolution = r;
+  h.root_size = std::ldexp(r, int(root.depth));
+  h.root_min = root.root_min;
+  const int64_t cells = int64_t(1) << root.depth;
+
+  std::vector<uint64_t> codes;
+  std::vector<float> density;
+  if (native) {
+    // One leaf a voxel: (code, value) pairs sorted by code.
+    std::vector<std::pair<uint64_t, float>> pairs;
+    pairs.reserve(f.voxels);
+    for (size_t i = 0; i < g.voxels.size(); ++i) {
+      if ((i & 0xffff) == 0) throw_if_cancelled(opt.cancel);
+      if (!(double(g.values[i]) > opt.density_cutoff)) continue;
+      uint32_t c[3];
+      for (int k = 0; k < 3; ++k) c[k] = uint32_t(int64_t(g.voxels[i][k]) + root.offset[k]);
+      pairs.emplace_back(morton_encode(c[0], c[1], c[2]), g.values[i]);
+    }
+    if (opt.progress) opt.progress(0.3f);
+    tbb::parallel_sort(pairs.begin(), pairs.end());
+    for (size_t i = 1; i < pairs.size(); ++i)
+      if (pairs[i].first == pairs[i - 1].first)
+        throw Error(mesh.source + ": the grid lists a voxel twice (corrupt file)");
+    codes.resize(pairs.size());
+    density.resize(pairs.size());
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      codes[i] = pairs[i].first;
+      density[i] = pairs[i].second;
+    }
+  } else {
+    // The box filter: every voxel adds value x shared volume to each leaf cell it overlaps (at
+    // most two a side, since a leaf is at least a voxel wide), in voxel-volume units.
+    const Vec3d w0 = grid_origin_world(g, f);
+    const double L = r / f.voxel_world;  // leaf edge in voxels
+    double u0[3];                        // the root's minimum corner in voxel-face coordinates
+    for (int k = 0; k < 3; ++k) u0[k] = (h.root_min[k] - w0[k]) / f.voxel_world;
+    std::unordered_map<uint64_t, double> sums;
+    sums.reserve(size_t(std::min<uint64_t>(est.leaves, f.voxels * 8)));
+    for (size_t i = 0; i < g.voxels.size(); ++i) {
+      if ((i & 0xffff) == 0) {
+        throw_if_cancelled(opt.cancel);
+        if (opt.progress) opt.progress(0.6f * float(i) / float(g.voxels.size()));
+      }
+      const double v = double(g.values[i]);
+      if (!(v > opt.density_cutoff)) continue;
+      int64_t k0[3], k1[3];
+      double w[3][2];
+      for (int a = 0; a < 3; ++a) {
+        const double lo = double(g.voxels[i][a]), hi = lo + 1.0;
+        k0[a] = int64_t(std::floor((lo - u0[a]) / L));
+        k1[a] = std::min<int64_t>(int64_t(std::floor((hi - u0[a]) / L)), k0[a] + 1);
+        for (int64_t k = k0[a]; k <= k1[a]; ++k) {
+          const double c_lo = u0[a] + double(k) * L, c_hi = u0[a] + double(k + 1) * L;
+          const double o = std::min(hi, c_hi) - std::max(lo, c_lo);
+          w[a][k - k0[a]] = (o > kMinOverlap && k >= 0 && k < cells) ? o : 0.0;
+        }
+      }
+      for (int64_t x = k0[0]; x <= k1[0]; ++x)
+        for (int64_t y = k0[1]; y <= k1[1]; ++y)
+          for (int64_t z = k0[2]; z <= k1[2]; ++z) {
+            const double wv = w[0][x - k0[0]] * w[1][y - k0[1]] * w[2][z - k0[2]];
+            if (!(wv > 0.0)) continue;
+            sums[morton_encode(uint32_t(x), uint32_t(y), uint32_t(z))] += v * wv;
+          }
+    }
+    throw_if_cancelled(opt.cancel);
+    std::vector<std::pair<uint64_t, double>> sorted(sums.begin(), sums.end());
+    std::unordered_map<uint64_t, double>().swap(sums);
+    tbb::parallel_sort(sorted.begin(), sorted.end());
+    const double inv_volume = 1.0 / (L * L * L);
+    codes.resize(sorted.size());
+    density.resize(sorted.size());
+    for (size_t i = 0; i < sorted.size(); ++i) {
+      codes[i] = sorted[i].first;
+      density[i] = float(sorted[i].second * inv_volume);
+    }
+  }
+  if (codes.empty()) throw Error(mesh.source + ": no leaf cells");
+  if (codes.size() > 0xffffffffull) throw Error("too many leaves for 32-bit indices");
+  if (opt.progress) opt.progress(0.8f);
+  build_levels(tree, std::move(codes));
+  h.leaf_box = tree.leaf_cells_box();
+  build_bricks(tree);
+  tree.density = std::move(density);
+  if (opt.progress) opt.progress(1.0f);
+  tree.build_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return tree;
+}
+
+}  // namespace oc
