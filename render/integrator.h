@@ -97,9 +97,15 @@ struct TransmittanceVisitor {
   }
 };
 
+// G (every function below with it): whether the octree has a volume model's densities
+// (RenderParams::density). It is a template parameter, chosen per kernel (render/kernels.h), so
+// that a mesh's kernels carry no density pointer in their visitors: with the pointer read at run
+// time the bundled cloud lost 3.5% and the bunny 2% at 1080p (H200, same call; BENCHMARKS.md).
+template <bool G>
 OC_HD OC_INLINE LeafExtinction leaf_extinction(const RenderParams& p) {
   return LeafExtinction{p.scene.sigma_t,
-                        p.scene.density == Density::Coverage ? p.coverage : nullptr, p.density};
+                        p.scene.density == Density::Coverage ? p.coverage : nullptr,
+                        G ? p.density : nullptr};
 }
 
 // Transmittance from point x to point y through the cloud (and 0 if the sphere or the ground
@@ -125,7 +131,7 @@ OC_HD OC_INLINE LeafExtinction leaf_extinction(const RenderParams& p) {
 // the opacity model's inline it.
 constexpr bool kOutlinePhysicalSetup = true;
 
-template <CloudModel M>
+template <CloudModel M, bool G>
 OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, const Vec3& x,
                                                        const Vec3& y, uint32_t skip_leaf,
                                                        float cutoff = 0.0f,
@@ -135,7 +141,7 @@ OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, co
   if (s.sphere && hit_sphere(s, ray, kRayEpsilon, 1.0f) > 0.0f) return 0.0f;
   if (s.ground && ((x.y - s.ground_y) * (y.y - s.ground_y) < 0.0f)) return 0.0f;
   if constexpr (M == CloudModel::Physical) {
-    OpticalDepthVisitor v{RayChords(p.tree.header, ray), leaf_extinction(p), 0.0, 1.0,
+    OpticalDepthVisitor v{RayChords(p.tree.header, ray), leaf_extinction<G>(p), 0.0, 1.0,
                           tau_cutoff(s.threshold)};
     if (path_rng && s.shadow_roulette > 0.0f) {
       v.roulette_tau = double(s.shadow_roulette);
@@ -144,7 +150,8 @@ OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, co
     traverse<Ray, OpticalDepthVisitor, kOutlinePhysicalSetup>(p.tree, ray, 0.0f, 1.0f, v);
     return v.transmittance();
   } else {
-    TransmittanceVisitor v{1.0f - s.alpha, fmaxf(s.threshold, cutoff), skip_leaf, p.density};
+    TransmittanceVisitor v{1.0f - s.alpha, fmaxf(s.threshold, cutoff), skip_leaf,
+                           G ? p.density : nullptr};
     traverse(p.tree, ray, 0.0f, 1.0f, v);
     return v.transmittance;
   }
@@ -152,13 +159,18 @@ OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, co
 
 OC_HD inline float shadow_transmittance(const RenderParams& p, const Vec3& x, const Vec3& y,
                                         uint32_t skip_leaf) {
+  if (p.density)
+    return p.scene.model == CloudModel::Physical
+               ? shadow_transmittance_for<CloudModel::Physical, true>(p, x, y, skip_leaf)
+               : shadow_transmittance_for<CloudModel::OpacityPerLeaf, true>(p, x, y, skip_leaf);
   return p.scene.model == CloudModel::Physical
-             ? shadow_transmittance_for<CloudModel::Physical>(p, x, y, skip_leaf)
-             : shadow_transmittance_for<CloudModel::OpacityPerLeaf>(p, x, y, skip_leaf);
+             ? shadow_transmittance_for<CloudModel::Physical, false>(p, x, y, skip_leaf)
+             : shadow_transmittance_for<CloudModel::OpacityPerLeaf, false>(p, x, y, skip_leaf);
 }
 
 // Front-to-back compositing of voxels lit by the point light (equations 7 and 8).
-struct CompositeVisitor {
+template <bool G>
+struct CompositeVisitorFor {
   const RenderParams* p;
   Rng* rng;
   Vec3 radiance{0.0f, 0.0f, 0.0f};  // composited colour, before the path throughput
@@ -175,11 +187,11 @@ struct CompositeVisitor {
       const Vec3 x = leaf_center(p->tree.header, cell);
       const Vec3 y = sample_light(s, *rng);
       const Vec3 to_light = y - x;
-      arrival = shadow_transmittance_for<CloudModel::OpacityPerLeaf>(*p, x, y, leaf) /
+      arrival = shadow_transmittance_for<CloudModel::OpacityPerLeaf, G>(*p, x, y, leaf) /
                 dot(to_light, to_light);
     }
     const Vec3 c = s.cloud_albedo * s.light_intensity * arrival;
-    if (p->density) {
+    if constexpr (G) {
       const float keep = volume_one_minus_alpha(1.0f - s.alpha, p->density[leaf]);
       radiance += c * (transmittance * (1.0f - keep));
       transmittance *= keep;
@@ -195,6 +207,8 @@ struct CompositeVisitor {
     return true;
   }
 };
+
+using CompositeVisitor = CompositeVisitorFor<false>;  // a mesh's leaves
 
 struct CountVisitor {
   float count = 0.0f;
@@ -270,12 +284,13 @@ OC_HD OC_INLINE PathState path_begin(const RenderParams& p, int i, int j, uint32
 // flight that passed, the exact transmittance for a medium that only absorbs); true when the step
 // ends here: a collision (next-event estimation to the light, then a direction from the phase
 // function; st.alive says whether the path goes on) or a path absorbed.
+template <bool G>
 OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_surface) {
   const Scene& s = p.scene;
   const RayChords chords(p.tree.header, st.ray);
   const double tmax = double(t_surface);
   if (!(max_component(s.cloud_albedo) > 0.0f)) {  // albedo 0: nothing scatters, no sampling
-    OpticalDepthVisitor v{chords, leaf_extinction(p), 0.0, tmax, tau_cutoff(s.threshold)};
+    OpticalDepthVisitor v{chords, leaf_extinction<G>(p), 0.0, tmax, tau_cutoff(s.threshold)};
     traverse<Ray, OpticalDepthVisitor, kOutlinePhysicalSetup>(p.tree, st.ray, 0.0f, t_surface, v);
     const float tr = v.tau < v.tau_stop ? transmittance_of(v.tau) : 0.0f;
     // Emission sigma_a E along the chord, all absorbed: E (1 - T) (docs/method.md, section 8).
@@ -284,7 +299,7 @@ OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_s
     st.beta *= tr;
     return false;
   }
-  FreeFlightVisitor v{chords, leaf_extinction(p), 0.0, tmax, sample_optical_depth(st.rng)};
+  FreeFlightVisitor v{chords, leaf_extinction<G>(p), 0.0, tmax, sample_optical_depth(st.rng)};
   traverse<Ray, FreeFlightVisitor, kOutlinePhysicalSetup>(p.tree, st.ray, 0.0f, t_surface, v);
   if (v.t_hit < 0.0) return false;
   // A collision at x: it scatters with probability albedo = sigma_s / sigma_t, carried as a weight.
@@ -299,7 +314,7 @@ OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_s
     const Vec3 y = sample_light(s, st.rng);
     const Vec3 wi = y - x;
     const float d2 = dot(wi, wi);
-    const float tr = shadow_transmittance_for<CloudModel::Physical>(p, x, y, ~0u, 0.0f, &st.rng);
+    const float tr = shadow_transmittance_for<CloudModel::Physical, G>(p, x, y, ~0u, 0.0f, &st.rng);
     if (tr > 0.0f && d2 > 0.0f)
       st.radiance +=
           st.beta * s.light_intensity * (tr * hg_phase(dot(w, wi) * (1.0f / sqrtf(d2)), s.g) / d2);
@@ -320,7 +335,7 @@ OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_s
 
 // One bounce: the cloud in front of the nearest surface, then the surface (direct light and the
 // next direction) or the sky. Clears st.alive when the path ends.
-template <CloudModel M>
+template <CloudModel M, bool G>
 OC_HD inline void path_step_for(const RenderParams& p, PathState& st) {
   const Scene& s = p.scene;
   const float inf = oc_inf();
@@ -348,9 +363,9 @@ OC_HD inline void path_step_for(const RenderParams& p, PathState& st) {
   }
   // The cloud in front of it.
   if constexpr (M == CloudModel::Physical) {
-    if (medium_segment(p, st, t_surface)) return;
+    if (medium_segment<G>(p, st, t_surface)) return;
   } else {
-    CompositeVisitor cv{&p, &rng};
+    CompositeVisitorFor<G> cv{&p, &rng};
     traverse(p.tree, ray, 0.0f, t_surface, cv);
     st.radiance += beta * cv.radiance;
     if (cv.absorbed) return;
@@ -372,7 +387,7 @@ OC_HD inline void path_step_for(const RenderParams& p, PathState& st) {
     const float d2 = dot(wi, wi);
     const float cos_l = dot(n, wi) * (1.0f / sqrtf(d2));
     if (cos_l > 0.0f) {
-      const float tr = shadow_transmittance_for<M>(p, x + n * kRayEpsilon, y, ~0u, 0.0f, &rng);
+      const float tr = shadow_transmittance_for<M, G>(p, x + n * kRayEpsilon, y, ~0u, 0.0f, &rng);
       st.radiance += beta * s.ground_albedo * s.light_intensity * (tr * cos_l / (kPi * d2));
     }
     if (last) return;
@@ -412,11 +427,19 @@ OC_HD inline void path_step_for(const RenderParams& p, PathState& st) {
   st.alive = true;
 }
 
-OC_HD inline void path_step(const RenderParams& p, PathState& st) {
+template <bool G>
+OC_HD inline void path_step_with(const RenderParams& p, PathState& st) {
   if (p.scene.model == CloudModel::Physical)
-    path_step_for<CloudModel::Physical>(p, st);
+    path_step_for<CloudModel::Physical, G>(p, st);
   else
-    path_step_for<CloudModel::OpacityPerLeaf>(p, st);
+    path_step_for<CloudModel::OpacityPerLeaf, G>(p, st);
+}
+
+OC_HD inline void path_step(const RenderParams& p, PathState& st) {
+  if (p.density)
+    path_step_with<true>(p, st);
+  else
+    path_step_with<false>(p, st);
 }
 
 // The AOVs: one value of the primary ray, in all three channels.
@@ -431,7 +454,8 @@ OC_HD OC_INLINE Vec3 render_aov(const RenderParams& p, const Ray& ray) {
   if (p.aov == Aov::OpticalDepth ||
       (p.aov == Aov::Transmittance && p.scene.model == CloudModel::Physical)) {
     const bool depth = p.aov == Aov::OpticalDepth;
-    OpticalDepthVisitor v{RayChords(p.tree.header, ray), leaf_extinction(p), 0.0, oc_inf(),
+    // The AOVs read the density at run time (leaf_extinction<true>: null for a mesh).
+    OpticalDepthVisitor v{RayChords(p.tree.header, ray), leaf_extinction<true>(p), 0.0, oc_inf(),
                           depth ? oc_inf() : 110.0};
     traverse(p.tree, ray, 0.0f, oc_inf(), v);
     return Vec3(depth ? float(v.tau) : transmittance_of(v.tau));
@@ -444,18 +468,22 @@ OC_HD OC_INLINE Vec3 render_aov(const RenderParams& p, const Ray& ray) {
 // One sample of pixel (i, j), sample number `sample` (0-based): RGB radiance, or the AOV in
 // all three channels.
 // The beauty sample of model M (p.aov is not read).
-template <CloudModel M>
+template <CloudModel M, bool G>
 OC_HD inline Vec3 beauty_sample_for(const RenderParams& p, int i, int j, uint32_t sample) {
   PathState st = path_begin(p, i, j, sample);
-  while (st.alive) path_step_for<M>(p, st);
+  while (st.alive) path_step_for<M, G>(p, st);
   return st.radiance;
 }
 
 OC_HD inline Vec3 render_sample(const RenderParams& p, int i, int j, uint32_t sample) {
   if (p.aov != Aov::Beauty) return render_aov(p, path_begin(p, i, j, sample).ray);
+  if (p.density)
+    return p.scene.model == CloudModel::Physical
+               ? beauty_sample_for<CloudModel::Physical, true>(p, i, j, sample)
+               : beauty_sample_for<CloudModel::OpacityPerLeaf, true>(p, i, j, sample);
   return p.scene.model == CloudModel::Physical
-             ? beauty_sample_for<CloudModel::Physical>(p, i, j, sample)
-             : beauty_sample_for<CloudModel::OpacityPerLeaf>(p, i, j, sample);
+             ? beauty_sample_for<CloudModel::Physical, false>(p, i, j, sample)
+             : beauty_sample_for<CloudModel::OpacityPerLeaf, false>(p, i, j, sample);
 }
 
 }  // namespace oc

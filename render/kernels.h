@@ -14,7 +14,9 @@ namespace oc {
 // Adds `samples` samples to every pixel of the film (render/film.h): the beauty of cloud model
 // M, or (M unused) the AOVs. One compiled kernel each, so the opacity model's beauty kernel carries
 // no register of the physical medium or of the AOVs; with_render_pass_kernel picks the frame's.
-enum class PassKind { OpacityBeauty, PhysicalBeauty, Aov };
+// The beauty kinds come in pairs, a mesh's and a volume model's (its densities, a template
+// parameter of the integrator: render/integrator.h, leaf_extinction), each its own kernel.
+enum class PassKind { OpacityBeauty, PhysicalBeauty, Aov, OpacityBeautyGrid, PhysicalBeautyGrid };
 
 template <PassKind K>
 struct RenderPassKernel {
@@ -30,9 +32,15 @@ struct RenderPassKernel {
     for (uint32_t s = 0; s < samples; ++s) {
       const uint32_t n = params.sample_offset + first_sample + s;
       if constexpr (K == PassKind::OpacityBeauty)
-        accumulate_sample(pass, beauty_sample_for<CloudModel::OpacityPerLeaf>(params, i, j, n));
+        accumulate_sample(pass,
+                          beauty_sample_for<CloudModel::OpacityPerLeaf, false>(params, i, j, n));
       else if constexpr (K == PassKind::PhysicalBeauty)
-        accumulate_sample(pass, beauty_sample_for<CloudModel::Physical>(params, i, j, n));
+        accumulate_sample(pass, beauty_sample_for<CloudModel::Physical, false>(params, i, j, n));
+      else if constexpr (K == PassKind::OpacityBeautyGrid)
+        accumulate_sample(pass,
+                          beauty_sample_for<CloudModel::OpacityPerLeaf, true>(params, i, j, n));
+      else if constexpr (K == PassKind::PhysicalBeautyGrid)
+        accumulate_sample(pass, beauty_sample_for<CloudModel::Physical, true>(params, i, j, n));
       else
         accumulate_sample(pass, render_aov(params, path_begin(params, i, j, n).ray));
     }
@@ -48,8 +56,12 @@ void with_render_pass_kernel(const RenderParams& p, const FilmView& film, uint32
                              uint32_t samples, Launch&& launch) {
   if (p.aov != Aov::Beauty)
     launch(RenderPassKernel<PassKind::Aov>{p, film, first, samples});
+  else if (p.scene.model == CloudModel::Physical && p.density)
+    launch(RenderPassKernel<PassKind::PhysicalBeautyGrid>{p, film, first, samples});
   else if (p.scene.model == CloudModel::Physical)
     launch(RenderPassKernel<PassKind::PhysicalBeauty>{p, film, first, samples});
+  else if (p.density)
+    launch(RenderPassKernel<PassKind::OpacityBeautyGrid>{p, film, first, samples});
   else
     launch(RenderPassKernel<PassKind::OpacityBeauty>{p, film, first, samples});
 }
@@ -68,6 +80,8 @@ OC_HD OC_INLINE uint32_t light_cache_chunks(uint32_t samples) {
   return (samples + kLightCacheChunk - 1) / kLightCacheChunk;
 }
 
+// G: a volume model's densities (render/integrator.h, leaf_extinction), one kernel each.
+template <bool G>
 struct LightCachePartialKernel {
   RenderParams params;         // params.light_cache must be null here
   const uint64_t* leaf_codes;  // Morton code per leaf
@@ -89,7 +103,7 @@ struct LightCachePartialKernel {
     for (uint32_t k = begin; k < end; ++k) {
       const Vec3 y = sample_light(params.scene, rng);
       const Vec3 to_light = y - x;
-      sum += shadow_transmittance_for<CloudModel::OpacityPerLeaf>(params, x, y, leaf) /
+      sum += shadow_transmittance_for<CloudModel::OpacityPerLeaf, G>(params, x, y, leaf) /
              dot(to_light, to_light);
     }
     partial[index] = sum;
@@ -116,6 +130,7 @@ struct LightCacheReduceKernel {
 // null) and writes the mean over the first k_end; the running sum is a double added in point
 // order, so a cache made in steps 1, 4, 16, ..., K has the very bits of one made at once.
 // Traversals stop under kLightCacheCutoff (render/light_cache_method.h).
+template <bool G>
 struct LightCacheKernel {
   RenderParams params;         // params.light_cache must be null here
   const uint64_t* leaf_codes;  // Morton code per leaf
@@ -135,8 +150,8 @@ struct LightCacheKernel {
     for (uint32_t k = k_begin; k < k_end; ++k) {
       const Vec3 y = light_point(s.light_position, s.light_radius, k, shift1, shift2);
       const Vec3 to_light = y - x;
-      const float t = shadow_transmittance_for<CloudModel::OpacityPerLeaf>(params, x, y, leaf,
-                                                                           kLightCacheCutoff);
+      const float t = shadow_transmittance_for<CloudModel::OpacityPerLeaf, G>(params, x, y, leaf,
+                                                                              kLightCacheCutoff);
       sum += double(t / dot(to_light, to_light));
     }
     if (sums) sums[leaf] = sum;

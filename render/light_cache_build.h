@@ -94,8 +94,14 @@ class LightCacheBuilder {
       for (uint32_t first = 0; first < leaves; first += step) {
         if (ctl.cancelled()) return false;
         const uint32_t count = std::min<uint32_t>(step, leaves - first);
-        dev_.for_each(count, LightCacheKernel{p, leaf_codes, sums, cache, first, k_begin, k_end},
-                      "light cache");
+        if (p.density)
+          dev_.for_each(count,
+                        LightCacheKernel<true>{p, leaf_codes, sums, cache, first, k_begin, k_end},
+                        "light cache");
+        else
+          dev_.for_each(count,
+                        LightCacheKernel<false>{p, leaf_codes, sums, cache, first, k_begin, k_end},
+                        "light cache");
         dev_.synchronize();
         ctl.report(
             float((double(k_begin) * leaves + double(k_end - k_begin) * (first + count)) / total));
@@ -120,8 +126,12 @@ class LightCacheBuilder {
     for (uint32_t first = 0; first < uint32_t(n_partial); first += step) {
       if (ctl.cancelled()) return false;
       const uint32_t count = std::min<uint32_t>(step, uint32_t(n_partial) - first);
-      dev_.for_each(count, LightCachePartialKernel{p, leaf_codes, partial_.get(), first},
-                    "light cache");
+      if (p.density)
+        dev_.for_each(count, LightCachePartialKernel<true>{p, leaf_codes, partial_.get(), first},
+                      "light cache");
+      else
+        dev_.for_each(count, LightCachePartialKernel<false>{p, leaf_codes, partial_.get(), first},
+                      "light cache");
       dev_.synchronize();
       ctl.report(float(double(first + count) / double(n_partial)));
     }

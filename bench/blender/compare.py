@@ -102,16 +102,16 @@ def main():
     with open(a.scene) as f:
         scene = json.load(f)
     if a.sigma_t is not None or a.model:
-        # A copy of the scene with the overrides, beside the original (relative model paths).
+        # A copy of the scene with the overrides, in the work folder.
         if a.sigma_t is not None:
             scene["cloud"]["sigma_t"] = a.sigma_t
-        if a.model:
-            scene["model"] = os.path.relpath(os.path.abspath(a.model),
-                                             os.path.dirname(os.path.abspath(a.scene)))
+        model_path = a.model or os.path.join(os.path.dirname(os.path.abspath(a.scene)),
+                                             scene["model"])
+        scene["model"] = os.path.abspath(model_path)
         tag = "%s-%s-st%g" % (os.path.splitext(os.path.basename(a.scene))[0],
                               os.path.splitext(os.path.basename(scene["model"]))[0],
                               scene["cloud"]["sigma_t"])
-        alt = os.path.join(os.path.dirname(os.path.abspath(a.scene)), "." + tag + ".json")
+        alt = os.path.join(a.work, tag + ".json")  # the model as an absolute path
         with open(alt, "w") as f:
             json.dump(scene, f)
         a.scene = alt

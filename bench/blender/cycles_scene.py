@@ -222,9 +222,13 @@ def add_volume_cloud(c, path, step_rate):
     # heterogeneous volume; its step is the voxel size times step_rate (scene volume_step_rate).
     sigma_t = float(c["sigma_t"])
     albedo = c.get("albedo", [1.0, 1.0, 1.0])
-    vol = bpy.data.volumes.load(os.path.abspath(path))
+    vol = bpy.data.volumes.new("cloud")
+    vol.filepath = os.path.abspath(path)
     o = bpy.data.objects.new("cloud", vol)
     bpy.context.scene.collection.objects.link(o)
+    vol.grids.load()
+    if not any(g.name == "density" for g in vol.grids):
+        die(path + ": Blender found no grid 'density' (" + vol.grids.error_message + ")")
     o.rotation_euler = (math.pi / 2.0, 0.0, 0.0)
     m, nt, out = node_material("cloud")
     info = nt.nodes.new("ShaderNodeVolumeInfo")

@@ -25,6 +25,7 @@ struct WavefrontGenerate {
   }
 };
 
+template <bool G>  // a volume model's densities (render/integrator.h, leaf_extinction)
 struct WavefrontStep {
   RenderParams params;
   PathState* paths;
@@ -35,7 +36,7 @@ struct WavefrontStep {
   __device__ void operator()(uint32_t k) const {
     const uint32_t id = in[k];
     PathState st = paths[id];
-    path_step(params, st);
+    path_step_with<G>(params, st);
     if (st.alive) {
       paths[id] = st;
       out[atomicAdd(out_count, 1u)] = id;
@@ -66,8 +67,14 @@ class Wavefront {
       uint32_t* out = queue_b_.get();
       while (live > 0) {
         CUDA_CHECK(cudaMemsetAsync(counter_.get(), 0, sizeof(uint32_t), stream));
-        cuda_parallel_for(live, WavefrontStep{params, paths_.get(), in, out, counter_.get(), film},
-                          block, stream, "wavefront step");
+        if (params.density)
+          cuda_parallel_for(
+              live, WavefrontStep<true>{params, paths_.get(), in, out, counter_.get(), film}, block,
+              stream, "wavefront step");
+        else
+          cuda_parallel_for(
+              live, WavefrontStep<false>{params, paths_.get(), in, out, counter_.get(), film},
+              block, stream, "wavefront step");
         CUDA_CHECK(cudaMemcpyAsync(&live, counter_.get(), sizeof(uint32_t), cudaMemcpyDeviceToHost,
                                    stream));
         CUDA_CHECK(cudaStreamSynchronize(stream));

@@ -144,7 +144,7 @@ TEST(Compositing, LightCacheMatchesShadowRaysForAPointLight) {
   std::vector<float> cache(cube().header.leaf_count);
   p.scene.light_cache_samples = 100;  // two chunks
   std::vector<float> partial(cache.size() * light_cache_chunks(100));
-  LightCachePartialKernel k{p, cube().leaf_codes.data(), partial.data()};
+  LightCachePartialKernel<false> k{p, cube().leaf_codes.data(), partial.data()};
   for (uint32_t i = 0; i < partial.size(); ++i) k(i);
   LightCacheReduceKernel red{partial.data(), 100, cache.data()};
   for (uint32_t i = 0; i < cache.size(); ++i) red(i);

@@ -330,7 +330,7 @@ TEST(PhysicalMedium, ShadowRouletteIsUnbiasedAndStopsEarly) {
     const RenderParams off = params_for(tree, s);
     const Rng path = Rng::for_sample(1, 2, 3);
     const double exact =
-        shadow_transmittance_for<CloudModel::Physical>(off, x, y, ~0u, 0.0f, &path);
+        shadow_transmittance_for<CloudModel::Physical, false>(off, x, y, ~0u, 0.0f, &path);
     s.shadow_roulette = 1.0f;  // a low bound, so most rays play
     const RenderParams on = params_for(tree, s);
     const int n = 400000;
@@ -338,12 +338,14 @@ TEST(PhysicalMedium, ShadowRouletteIsUnbiasedAndStopsEarly) {
     long lost = 0;
     for (int i = 0; i < n; ++i) {
       const Rng r = Rng::for_sample(7, uint32_t(i), 11);
-      const double v = shadow_transmittance_for<CloudModel::Physical>(on, x, y, ~0u, 0.0f, &r);
+      const double v =
+          shadow_transmittance_for<CloudModel::Physical, false>(on, x, y, ~0u, 0.0f, &r);
       sum += v;
       sum2 += v * v;
       lost += v == 0.0;
       if (i < 16) {  // with the roulette off the path's stream plays no part
-        EXPECT_EQ(exact, shadow_transmittance_for<CloudModel::Physical>(off, x, y, ~0u, 0.0f, &r));
+        EXPECT_EQ(exact, (shadow_transmittance_for<CloudModel::Physical, false>(off, x, y, ~0u,
+                                                                                0.0f, &r)));
       }
     }
     const double mean = sum / n, se = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);

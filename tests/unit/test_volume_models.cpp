@@ -13,11 +13,13 @@
 #include <sstream>
 
 #include "app/grid_export.h"
+#include "app/render_job.h"
 #include "base/check.h"
 #include "mesh/mesh.h"
 #include "octree/build.h"
 #include "octree/build_grid.h"
 #include "octree/morton.h"
+#include "render/renderer.h"
 #include "tests/unit/test_helpers.h"
 
 #if defined(OC_HAVE_OPENVDB)
@@ -305,6 +307,59 @@ TEST(VolumeModel, NothingAboveTheCutoffIsRefused) {
   o.resolution_from_grid = true;
   o.density_cutoff = 100.0;
   EXPECT_THROW(build_octree(m, o), Error);
+}
+
+// The density in both models: a volume of the mesh's leaves with density 1 renders as the mesh
+// (the transmittance through (1 - alpha)^1 to rounding, the optical depth exactly); density 1/2
+// halves the optical depth and takes the square root of the transmittance.
+TEST(VolumeModel, DensityScalesBothModels) {
+  VolumeDir dir;
+  BuildOptions o;
+  o.resolution = 0.05;
+  o.fill = Fill::Solid;
+  const Octree mesh_tree = build_octree(bunny(), o);
+  std::vector<float> values = export_values(mesh_tree, ExportDensity::One);
+  BuildOptions back;
+  back.keep_units = true;
+  back.resolution_from_grid = true;
+  write_leaves_nanovdb(dir.path("one.nvdb"), mesh_tree, values);
+  const Octree one = build_octree(load_mesh(dir.path("one.nvdb")), back);
+  for (float& v : values) v = 0.5f;
+  write_leaves_nanovdb(dir.path("half.nvdb"), mesh_tree, values);
+  const Octree half = build_octree(load_mesh(dir.path("half.nvdb")), back);
+  RenderJob job;
+  load_scene_file(test::asset("scenes/bunny.json"), job);
+  job.frame.width = 48;
+  job.frame.height = 40;
+  job.frame.jitter = false;
+  job.scene.alpha = 0.3f;
+  job.scene.sigma_t = 7.0f;
+  auto image = [&](const Octree& t, Aov aov, CloudModel model) {
+    job.frame.aov = aov;
+    job.scene.model = model;
+    auto r = make_cpu_renderer();
+    r->set_octree(t);
+    r->set_frame(job.scene, job.camera, job.frame);
+    r->render_pass(1);
+    std::vector<float> px;
+    r->film().read_mean(px);
+    return px;
+  };
+  const auto t_mesh = image(mesh_tree, Aov::Transmittance, CloudModel::OpacityPerLeaf);
+  const auto t_one = image(one, Aov::Transmittance, CloudModel::OpacityPerLeaf);
+  const auto t_half = image(half, Aov::Transmittance, CloudModel::OpacityPerLeaf);
+  const auto d_mesh = image(mesh_tree, Aov::OpticalDepth, CloudModel::Physical);
+  const auto d_one = image(one, Aov::OpticalDepth, CloudModel::Physical);
+  const auto d_half = image(half, Aov::OpticalDepth, CloudModel::Physical);
+  size_t covered = 0;
+  for (size_t i = 0; i < t_mesh.size(); ++i) {
+    covered += t_mesh[i] < 0.99f;
+    ASSERT_NEAR(t_one[i], t_mesh[i], 1e-5f * std::max(1.0f, t_mesh[i])) << i;
+    ASSERT_NEAR(t_half[i], std::sqrt(t_mesh[i]), 2e-5f) << i;
+    ASSERT_EQ(d_one[i], d_mesh[i]) << i;
+    ASSERT_NEAR(d_half[i], 0.5f * d_mesh[i], 1e-6f * d_mesh[i] + 1e-9f) << i;
+  }
+  EXPECT_GT(covered, t_mesh.size() / 10);  // the bunny fills part of the image
 }
 
 // ---- bad files -----------------------------------------------------------------------------
