@@ -71,7 +71,10 @@ def upsample_vdb(src, dst, k):
     t = g.transform.indexToWorld((0, 0, 0))  # voxel (0, 0, 0)'s centre
     f = vdb.FloatGrid()
     f.name = "density"
-    f.copyFromArray(b, ijk=(lo[0] * k, lo[1] * k, lo[2] * k), tolerance=0)
+    # tolerance 0 stores constant 8^3 blocks as active tiles; an 8^3 cut makes every leaf node
+    # one, which Cycles 3.4 rendered empty. A negative tolerance stores every voxel (the zeros in
+    # the box too: no density, no effect).
+    f.copyFromArray(b, ijk=(lo[0] * k, lo[1] * k, lo[2] * k), tolerance=0 if k < 8 else -1)
     xf = vdb.createLinearTransform(voxelSize=v / k)
     xf.translate(tuple(t[i] - v / 2 + v / (2 * k) for i in range(3)))
     f.transform = xf

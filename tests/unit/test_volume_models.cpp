@@ -1,6 +1,9 @@
 // Volume models (.vdb, .nvdb): the round trip mesh -> file -> octree byte for byte, the box
 // filter against brute-force averaging, and every bad input refused with one clear line.
 #include <gtest/gtest.h>
+#include <nanovdb/NanoVDB.h>
+#include <nanovdb/util/GridValidator.h>
+#include <nanovdb/util/IO.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -125,6 +128,15 @@ TEST_P(VolumeRoundTrip, MeshToFileToOctreeIsTheSameOctree) {
     write_leaves_nanovdb(path, tree, values);
   const Mesh volume = load_mesh(path);
   ASSERT_TRUE(volume.is_volume());
+  if (std::string(t.ext) == ".nvdb") {
+    // NanoVDB's own reader takes the file too: the grid, its voxels, its checksum.
+    auto handle = nanovdb::io::readGrid(path);
+    const auto* g = handle.grid<float>();
+    ASSERT_NE(g, nullptr);
+    EXPECT_EQ(std::string(g->gridName()), "density");
+    EXPECT_EQ(g->activeVoxelCount(), uint64_t(tree.header.leaf_count));
+    EXPECT_TRUE(nanovdb::isValid(*g, true, false));
+  }
   EXPECT_EQ(volume.grid->name, "density");
   BuildOptions back;
   back.keep_units = true;
