@@ -83,10 +83,17 @@ target_include_directories(oc_mesh SYSTEM PRIVATE ${OC_NANOVDB_INCLUDE})
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/cmake/OpenVDB)
 find_package(OpenVDB QUIET)
 set(OC_HAVE_OPENVDB OFF)
+# oc_use_openvdb(TARGET): TARGET links OpenVDB and compiles its OC_HAVE_OPENVDB parts (no-op
+# without OpenVDB).
+function(oc_use_openvdb target)
+  if(OC_HAVE_OPENVDB)
+    target_link_libraries(${target} PRIVATE OpenVDB::openvdb)
+    target_compile_definitions(${target} PRIVATE OC_HAVE_OPENVDB=1)
+  endif()
+endfunction()
 if(OpenVDB_FOUND)
   set(OC_HAVE_OPENVDB ON)
-  target_link_libraries(oc_mesh PRIVATE OpenVDB::openvdb)
-  target_compile_definitions(oc_mesh PRIVATE OC_HAVE_OPENVDB=1)
+  oc_use_openvdb(oc_mesh)
   message(STATUS "octocloud: OpenVDB ${OpenVDB_VERSION}: .vdb volumes read and written")
 else()
   message(STATUS "octocloud: OpenVDB not found (apt-get install libopenvdb-dev): no .vdb volumes")
@@ -137,10 +144,7 @@ oc_layer(oc_app app SOURCES ${OC_APP_SOURCES} DEPS ${OC_RENDER_BACKENDS} OPTIONA
          LINK nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::STB)
 # export-leaves writes .nvdb with NanoVDB's builder and .vdb with OpenVDB (app/grid_export.cpp).
 target_include_directories(oc_app SYSTEM PRIVATE ${OC_NANOVDB_INCLUDE})
-if(OC_HAVE_OPENVDB)
-  target_link_libraries(oc_app PRIVATE OpenVDB::openvdb)
-  target_compile_definitions(oc_app PRIVATE OC_HAVE_OPENVDB=1)
-endif()
+oc_use_openvdb(oc_app)
 # Tests and benchmarks find the checkout's assets through OC_SOURCE_DIR; the binary itself does
 # not: it carries the default scene's values and looks for assets beside its own location.
 target_compile_definitions(oc_app PUBLIC OC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -45,7 +45,11 @@ Octree OctreeBuildSession::build(const std::shared_ptr<const Mesh>& mesh, const 
                                  const BuildPlace& place, std::string* note) {
   OC_CHECK(mesh != nullptr);
   // A volume model is built on the CPU (octree/build_grid.h); the GPU builder voxelises meshes.
-  const bool on_gpu = place.gpu && !cpu_build_asked() && !mesh->grid;
+  if (mesh->grid) {
+    if (note) *note = "built on the CPU (a volume model: its voxels are the leaves)";
+    return build_octree(*mesh, opt);
+  }
+  const bool on_gpu = place.gpu && !cpu_build_asked();
 #if defined(OC_HAVE_CUDA)
   Impl& m = *impl_;
   if (on_gpu && !m.gpu_failed) {
@@ -90,10 +94,6 @@ Octree OctreeBuildSession::build(const std::shared_ptr<const Mesh>& mesh, const 
     }
   }
 #endif
-  if (note && mesh->grid) {
-    *note = "built on the CPU (a volume model: its voxels are the leaves)";
-    return build_octree(*mesh, opt);
-  }
   if (note)
     *note =
         place.gpu && !on_gpu  // asked for, but OC_OCTREE_BUILD (or the default) says the CPU

@@ -22,8 +22,7 @@ namespace {
 
 void write_bytes(const std::string& path, const std::string& bytes) {
   AtomicFile out(path);  // renamed into place only when complete
-  if (std::fwrite(bytes.data(), 1, bytes.size(), out.get()) != bytes.size())
-    throw Error(path + ": write failed");
+  out.write(bytes.data(), bytes.size());
   out.commit();
 }
 

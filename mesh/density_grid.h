@@ -22,7 +22,6 @@ struct DensityGrid {
   Vec3d corner{};
   std::vector<std::array<int32_t, 3>> voxels;  // the active voxels, index coordinates
   std::vector<float> values;                   // their densities (finite, >= 0), as voxels
-  std::vector<std::string> other_grids;        // names of the file's other grids (messages)
 };
 
 // What a loaded grid holds in memory, bytes (voxels and values).

@@ -170,8 +170,6 @@ DensityGrid load_nanovdb(const std::string& path, const ReadLimits& limits,
   const GridEntry& e = grids[float_index[pick]];
   DensityGrid out;
   out.name = e.name;
-  for (const auto& g : grids)
-    if (&g != &e) out.other_grids.push_back(g.name);
   // The grid's buffer and its voxels, both before either is allocated.
   detail::check_grid_budget(name, out.name, e.meta.voxelCount, limits);
   if (e.meta.gridSize > limits.max_mesh_bytes || e.meta.gridSize < 1024)

@@ -1,7 +1,5 @@
 // OpenVDB (.vdb) float grids as volume models (mesh/density_grid.h), read with Debian's
 // libopenvdb-dev. Built without it, load_openvdb says so.
-#include <unistd.h>
-
 #include <cstring>
 #include <sstream>
 
@@ -155,16 +153,9 @@ DensityGrid load_openvdb(const std::string& path, const ReadLimits& limits,
     openvdb::GridPtrVecPtr metas = file.readAllGridMetadata();
     for (const auto& g : *metas) {
       all.emplace_back(g->getName(), g->valueType());
-      if (g->isType<openvdb::FloatGrid>())
-        floats.push_back(g->getName());
-      else
-        out.other_grids.push_back(g->getName());
+      if (g->isType<openvdb::FloatGrid>()) floats.push_back(g->getName());
     }
-    if (all.empty()) throw Error(name + ": the file holds no grids");
-    const size_t pick = detail::choose_grid(name, floats, all, select);
-    out.name = floats[pick];
-    for (size_t i = 0; i < floats.size(); ++i)
-      if (i != pick) out.other_grids.push_back(floats[i]);
+    out.name = floats[detail::choose_grid(name, floats, all, select)];
     // The writer's voxel count, before the tree is read (OpenVDB stores it as file metadata).
     openvdb::GridBase::Ptr meta = file.readGridMetadata(out.name);
     if (auto count = meta->getMetadata<openvdb::Int64Metadata>("file_voxel_count"))

@@ -19,7 +19,7 @@
 
 namespace oc {
 
-namespace {
+namespace detail {
 
 std::string format_mib(double bytes) {
   std::ostringstream s;
@@ -31,6 +31,13 @@ std::string format_mib(double bytes) {
 void throw_if_cancelled(const std::atomic<bool>* cancel) {
   if (cancel && cancel->load(std::memory_order_relaxed)) throw Error("octree build cancelled");
 }
+
+}  // namespace detail
+
+namespace {
+
+using detail::format_mib;
+using detail::throw_if_cancelled;
 
 // Peak scratch of leaf_coverage (octree/coverage.cpp) in bytes, for `leaves` leaves at leaf edge r
 // (world units): per leaf 16 bytes of votes, 1 visited and 8 of column order; a column index over

@@ -95,6 +95,13 @@ void check_octree_budget(const NormalizedMesh& mesh, const BuildOptions& options
 // cancelled. A volume model (mesh.grid) is built by build_octree_from_grid (octree/build_grid.h).
 Octree build_octree(const Mesh& mesh, const BuildOptions& options);
 
+namespace detail {
+// Both builders' (octree/build.cpp, octree/build_grid.cpp): "12.34 MiB" (two decimals under
+// 10 MiB) for budget messages, and the throw of a build whose cancel flag is set.
+std::string format_mib(double bytes);
+void throw_if_cancelled(const std::atomic<bool>* cancel);
+}  // namespace detail
+
 // The node levels of tree (header.depth set) from its leaves' Morton codes, sorted and unique:
 // fills tree.nodes, tree.leaf_codes, header.node_count and header.leaf_count (both builders).
 void build_levels(Octree& tree, std::vector<uint64_t>&& codes);

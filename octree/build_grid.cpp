@@ -19,16 +19,8 @@ namespace {
 constexpr double kNativeTolerance = 1e-6;  // relative: a resolution this close is the voxel size
 constexpr double kMinOverlap = 1e-9;       // of a voxel's edge: less is rounding at a shared face
 
-void throw_if_cancelled(const std::atomic<bool>* cancel) {
-  if (cancel && cancel->load(std::memory_order_relaxed)) throw Error("octree build cancelled");
-}
-
-std::string mib(double bytes) {
-  std::ostringstream s;
-  s.precision(bytes < 10 * 1048576.0 ? 2 : 0);
-  s << std::fixed << bytes / 1048576.0 << " MiB";
-  return s.str();
-}
+using detail::format_mib;
+using detail::throw_if_cancelled;
 
 // The world position of voxel index 0's minimum corner (W0 of the notes), per axis.
 Vec3d grid_origin_world(const DensityGrid& g, const GridFrame& f) {
@@ -177,9 +169,10 @@ Octree build_octree_from_grid(const Mesh& mesh, const BuildOptions& opt) {
   if (double(est.bytes) > budget) {
     std::ostringstream s;
     s.precision(6);
-    s << mesh.source << ": resolution " << r << " needs an estimated " << mib(double(est.bytes))
-      << " (~" << est.leaves << " leaves from " << f.voxels << " voxels), over the octree memory "
-      << "budget of " << mib(budget);
+    s << mesh.source << ": resolution " << r << " needs an estimated "
+      << format_mib(double(est.bytes)) << " (~" << est.leaves << " leaves from " << f.voxels
+      << " voxels), over the octree memory "
+      << "budget of " << format_mib(budget);
     if (!opt.budget_note.empty()) s << " (" << opt.budget_note << ")";
     for (int j = 1; j <= 80; ++j) {
       const double rj = r * std::pow(2.0, j / 8.0);

@@ -15,10 +15,7 @@ target_compile_definitions(oc_unit_tests PRIVATE OC_TEST_DATA_DIR="${CMAKE_CURRE
                                                  OC_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 target_include_directories(oc_unit_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_include_directories(oc_unit_tests SYSTEM PRIVATE ${OC_NANOVDB_INCLUDE})
-if(OC_HAVE_OPENVDB)  # the volume tests write their bad files with OpenVDB's own writer
-  target_link_libraries(oc_unit_tests PRIVATE OpenVDB::openvdb)
-  target_compile_definitions(oc_unit_tests PRIVATE OC_HAVE_OPENVDB=1)
-endif()
+oc_use_openvdb(oc_unit_tests)  # the volume tests write their bad files with OpenVDB's writer
 add_dependencies(oc_unit_tests octocloud)
 if(OC_SANITIZE MATCHES "thread")
   target_sources(oc_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/tbb_serial_for_tsan.cpp)

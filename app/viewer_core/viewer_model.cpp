@@ -5,8 +5,6 @@
 #include <iostream>
 #include <sstream>
 
-#include "octree/build_grid.h"
-
 namespace oc {
 
 ViewerModel::ViewerModel(std::string start_model, double max_octree_mb, double max_memory_mb)
@@ -144,6 +142,13 @@ std::optional<BuildForecast> ViewerModel::forecast(const ViewSettings& settings)
   const bool volume = mesh_->grid != nullptr;
   if (forecast_mesh_ != mesh_) {
     forecast_nm_ = volume ? NormalizedMesh{} : normalize_mesh(*mesh_);
+    if (volume) {
+      try {
+        forecast_grid_ = grid_frame(*mesh_, 0.0, false);
+      } catch (const Error&) {
+        return std::nullopt;  // nothing to build from: the build says why
+      }
+    }
     forecast_mesh_ = mesh_;
   }
   BuildOptions o;
@@ -153,8 +158,7 @@ std::optional<BuildForecast> ViewerModel::forecast(const ViewSettings& settings)
   OctreeEstimate e;
   try {
     if (volume) {
-      const GridFrame gf = grid_frame(*mesh_, 0.0, false);
-      e = estimate_grid_octree(gf, grid_resolution(gf, o));
+      e = estimate_grid_octree(forecast_grid_, grid_resolution(forecast_grid_, o));
     } else {
       e = estimate_octree(forecast_nm_, o);
     }

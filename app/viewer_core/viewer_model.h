@@ -11,6 +11,7 @@
 #include "app/viewer_core/octree_builder_thread.h"
 #include "app/viewer_core/view_settings.h"
 #include "app/viewer_core/wireframe_boxes.h"
+#include "octree/build_grid.h"
 
 namespace oc {
 
@@ -102,9 +103,11 @@ class ViewerModel {
   std::string start_error_;
   std::string build_error_;  // the last refused or failed build or load
   std::string failed_path_;  // the model file that failed to load, see failed_path()
-  // forecast()'s normalised mesh, made once for mesh_ (UI thread only, hence no lock).
+  // forecast()'s normalised mesh, or a volume's frame, made once for mesh_ (UI thread only, hence
+  // no lock).
   mutable std::shared_ptr<const Mesh> forecast_mesh_;
   mutable NormalizedMesh forecast_nm_;
+  mutable GridFrame forecast_grid_;
 };
 
 }  // namespace oc

@@ -79,6 +79,15 @@ Mesh bunny() {
   return load_mesh(std::string(OC_SOURCE_DIR) + "/assets/bunny.obj");
 }
 
+// The bunny's octree, the mesh the volume files are made from.
+Octree bunny_tree(double resolution, Fill fill, bool coverage = false) {
+  BuildOptions o;
+  o.resolution = resolution;
+  o.fill = fill;
+  o.coverage = coverage;
+  return build_octree(bunny(), o);
+}
+
 // The traversal's arrays, the leaves and the header's placement: equal byte for byte.
 void expect_same_octree(const Octree& a, const Octree& b) {
   EXPECT_EQ(a.header.depth, b.header.depth);
@@ -113,12 +122,7 @@ TEST_P(VolumeRoundTrip, MeshToFileToOctreeIsTheSameOctree) {
   if (std::string(t.ext) == ".vdb") GTEST_SKIP() << "built without OpenVDB";
 #endif
   VolumeDir dir;
-  const Mesh mesh = bunny();
-  BuildOptions o;
-  o.resolution = t.res;
-  o.fill = t.fill;
-  o.coverage = t.coverage;
-  const Octree tree = build_octree(mesh, o);
+  const Octree tree = bunny_tree(t.res, t.fill, t.coverage);
   const std::vector<float> values =
       export_values(tree, t.coverage ? ExportDensity::Coverage : ExportDensity::One);
   const std::string path = dir.path(std::string("leaves") + t.ext);
@@ -166,10 +170,7 @@ INSTANTIATE_TEST_SUITE_P(BunnyAndSliver, VolumeRoundTrip,
 // the largest side of their box is 1 (centred), with the voxel size as the leaf edge.
 TEST(VolumeModel, NormalisedPlacementKeepsTheVoxels) {
   VolumeDir dir;
-  BuildOptions o;
-  o.resolution = 0.02;
-  o.fill = Fill::Solid;
-  const Octree tree = build_octree(bunny(), o);
+  const Octree tree = bunny_tree(0.02, Fill::Solid);
   const std::string path = dir.path("b.nvdb");
   write_leaves_nanovdb(path, tree, export_values(tree, ExportDensity::One));
   BuildOptions back;
@@ -326,10 +327,7 @@ TEST(VolumeModel, NothingAboveTheCutoffIsRefused) {
 // halves the optical depth and takes the square root of the transmittance.
 TEST(VolumeModel, DensityScalesBothModels) {
   VolumeDir dir;
-  BuildOptions o;
-  o.resolution = 0.05;
-  o.fill = Fill::Solid;
-  const Octree mesh_tree = build_octree(bunny(), o);
+  const Octree mesh_tree = bunny_tree(0.05, Fill::Solid);
   std::vector<float> values = export_values(mesh_tree, ExportDensity::One);
   BuildOptions back;
   back.keep_units = true;
@@ -377,9 +375,7 @@ TEST(VolumeModel, DensityScalesBothModels) {
 // ---- bad files -----------------------------------------------------------------------------
 
 std::string nanovdb_bunny(const VolumeDir& dir) {
-  BuildOptions o;
-  o.resolution = 0.05;
-  const Octree tree = build_octree(bunny(), o);
+  const Octree tree = bunny_tree(0.05, Fill::Shell);
   const std::string p = dir.path("real.nvdb");
   write_leaves_nanovdb(p, tree, export_values(tree, ExportDensity::One));
   return p;
