@@ -83,7 +83,7 @@ int run_export(const ExportFlags& f) {
       write_leaves_nanovdb(f.out, tree, values);
     std::cerr << "exported " << tree.header.leaf_count << " leaves (depth " << tree.header.depth
               << ") as the float grid 'density' (voxel size " << tree.header.resolution
-              << ", octocloud's world frame; --model it with --keep-units for the same octree) to "
+              << ", octocloud's world frame, marked so; --model it for the same octree) to "
               << f.out << "\n";
     return 0;
   }

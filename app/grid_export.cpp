@@ -3,12 +3,15 @@
 
 #include <nanovdb/NanoVDB.h>
 #include <nanovdb/util/GridBuilder.h>
+#include <nanovdb/util/GridChecksum.h>
 #include <nanovdb/util/IO.h>
 
+#include <cstring>
 #include <sstream>
 
 #include "app/atomic_file.h"
 #include "base/check.h"
+#include "mesh/density_grid.h"
 #include "octree/morton.h"
 
 #if defined(OC_HAVE_OPENVDB)
@@ -47,7 +50,9 @@ std::vector<float> export_values(const Octree& tree, ExportDensity mode) {
 void write_leaves_nanovdb(const std::string& path, const Octree& tree,
                           const std::vector<float>& values) {
   OC_CHECK_EQ(values.size(), size_t(tree.header.leaf_count));
-  nanovdb::GridBuilder<float> builder(0.0f, nanovdb::GridClass::FogVolume);
+  // One block of blind data: the frame marker (mesh/density_grid.h), which NanoVDB's tools skip.
+  const std::string marker(kOctocloudFrameValue);
+  nanovdb::GridBuilder<float> builder(0.0f, nanovdb::GridClass::FogVolume, marker.size());
   builder.setChecksum(nanovdb::ChecksumMode::Full);  // readers can tell a corrupt copy
   auto acc = builder.getAccessor();
   for (uint32_t i = 0; i < tree.header.leaf_count; ++i) {
@@ -58,6 +63,18 @@ void write_leaves_nanovdb(const std::string& path, const Octree& tree,
   const Vec3d c = voxel_zero_centre(tree.header);
   auto handle = builder.getHandle<nanovdb::AbsDiff, nanovdb::HostBuffer>(
       tree.header.resolution, nanovdb::Vec3d(c.x, c.y, c.z), "density");
+  nanovdb::NanoGrid<float>* grid = handle.grid<float>();
+  OC_CHECK(grid != nullptr && grid->blindDataCount() == 1u);
+  auto* meta = const_cast<nanovdb::GridBlindMetaData*>(&grid->blindMetaData(0));
+  meta->mElementCount = marker.size();
+  meta->mFlags = 0;
+  meta->mSemantic = nanovdb::GridBlindDataSemantic::Unknown;
+  meta->mDataClass = nanovdb::GridBlindDataClass::Unknown;
+  meta->mDataType = nanovdb::GridType::Unknown;
+  std::memset(meta->mName, 0, sizeof(meta->mName));
+  std::memcpy(meta->mName, kOctocloudFrameKey, std::strlen(kOctocloudFrameKey));
+  std::memcpy(const_cast<char*>(meta->getBlindData<char>()), marker.data(), marker.size());
+  nanovdb::updateChecksum(*grid, nanovdb::ChecksumMode::Full);  // the marker changed the buffer
   // writeGrid seeks over the header it writes last; a string stream can seek only over bytes it
   // holds, so it starts with as many placeholder bytes as the header takes.
   nanovdb::io::Segment segment(nanovdb::io::Codec::NONE);
@@ -89,6 +106,7 @@ void write_leaves_openvdb(const std::string& path, const Octree& tree,
   grid->setTransform(xf);
   grid->setName("density");
   grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+  grid->insertMeta(kOctocloudFrameKey, openvdb::StringMetadata(kOctocloudFrameValue));
   std::ostringstream os(std::ios::binary);
   openvdb::io::Stream(os).write(openvdb::GridCPtrVec{grid});
   write_bytes(path, os.str());

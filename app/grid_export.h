@@ -1,8 +1,9 @@
 // export-leaves to volume files: the octree's leaves as a float grid named "density" in an
 // OpenVDB (.vdb) or NanoVDB (.nvdb) file, one voxel a leaf, in octocloud's world frame: voxel
 // (i, j, k) is leaf cell (i, j, k), so the voxel size is the leaf edge and a voxel's centre lies at
-// index * resolution + root_min + resolution / 2 (world units). Read back with --keep-units, the
-// file gives the same octree (octree/build_grid.h). Host only.
+// index * resolution + root_min + resolution / 2 (world units). The grid carries the frame marker
+// (mesh/density_grid.h: grid metadata in .vdb, blind data in .nvdb), so --model reads it back in
+// that frame (no centring or scaling) and gives the same octree (octree/build_grid.h). Host only.
 #pragma once
 
 #include <string>

@@ -22,7 +22,15 @@ struct DensityGrid {
   Vec3d corner{};
   std::vector<std::array<int32_t, 3>> voxels;  // the active voxels, index coordinates
   std::vector<float> values;                   // their densities (finite, >= 0), as voxels
+  // The file says its grid is already in octocloud's world frame (export-leaves writes it): it is
+  // placed as --keep-units places a grid, with no centring or scaling.
+  bool octocloud_frame = false;
 };
+
+// The frame marker export-leaves writes: a string metadata item of the grid in .vdb (key, value),
+// one block of blind data named by the key and holding the value's bytes in .nvdb.
+constexpr const char* kOctocloudFrameKey = "octocloud_frame";
+constexpr const char* kOctocloudFrameValue = "world";
 
 // What a loaded grid holds in memory, bytes (voxels and values).
 inline uint64_t density_grid_bytes(uint64_t voxels) {

@@ -148,6 +148,37 @@ void append_tile(const std::string& path, DensityGrid& out, const nanovdb::Coord
       }
 }
 
+// Whether the grid carries octocloud's frame marker (mesh/density_grid.h) as blind data. Offsets
+// are checked as integers against the buffer before any record is read.
+bool has_frame_marker(const std::string& path, const nanovdb::NanoGrid<float>& grid,
+                      const uint8_t* hi) {
+  using Meta = nanovdb::GridBlindMetaData;
+  const auto* data = grid.data();
+  const uint32_t count = data->mBlindMetadataCount;
+  if (count == 0) return false;
+  const uint8_t* g = reinterpret_cast<const uint8_t*>(&grid);
+  const int64_t size = int64_t(hi - g), rec = int64_t(sizeof(Meta));
+  const int64_t off = data->mBlindMetadataOffset;
+  if (off < 0 || off > size || (off % 32) != 0 || int64_t(count) > (size - off) / rec)
+    throw Error(path + ": corrupt NanoVDB grid (blind data records outside the grid's buffer)");
+  const size_t key_bytes = std::strlen(kOctocloudFrameKey);
+  const size_t value_bytes = std::strlen(kOctocloudFrameValue);
+  for (uint32_t i = 0; i < count; ++i) {
+    const int64_t at = off + int64_t(i) * rec;
+    const Meta* m = reinterpret_cast<const Meta*>(g + at);
+    if (!std::memchr(m->mName, 0, sizeof(m->mName)))
+      throw Error(path + ": corrupt NanoVDB grid (a blind data name without its terminator)");
+    if (std::strlen(m->mName) != key_bytes || std::memcmp(m->mName, kOctocloudFrameKey, key_bytes))
+      continue;
+    const int64_t from = at + m->mByteOffset;
+    if (m->mByteOffset < -at || from > size || m->mElementCount != value_bytes ||
+        int64_t(value_bytes) > size - from)
+      throw Error(path + ": corrupt NanoVDB grid (octocloud's frame marker outside the buffer)");
+    return std::memcmp(g + from, kOctocloudFrameValue, value_bytes) == 0;
+  }
+  return false;
+}
+
 }  // namespace
 
 DensityGrid load_nanovdb(const std::string& path, const ReadLimits& limits,
@@ -201,6 +232,7 @@ DensityGrid load_nanovdb(const std::string& path, const ReadLimits& limits,
   if (!nanovdb::isValid(*grid, true, false))
     throw Error(name + ": corrupt NanoVDB grid '" + excerpt(out.name, 64) +
                 "' (NanoVDB's validator: bad checksum or node pointers)");
+  out.octocloud_frame = has_frame_marker(name, *grid, hi);
   const nanovdb::Map& map = grid->map();
   double lin[3][3];
   // NanoVDB's map is column vectors (world = M index + t); transpose for the shared check.

@@ -165,6 +165,8 @@ DensityGrid load_openvdb(const std::string& path, const ReadLimits& limits,
         openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid(out.name));
     file.close();
     if (!grid) throw Error(name + ": grid '" + out.name + "' could not be read as a float grid");
+    if (auto frame = meta->getMetadata<openvdb::StringMetadata>(kOctocloudFrameKey))
+      out.octocloud_frame = frame->value() == kOctocloudFrameValue;
     const openvdb::math::Transform& xf = grid->transform();
     if (!xf.isLinear())
       throw Error(name + ": the grid's transform is not linear (a frustum map): not supported");

@@ -107,7 +107,7 @@ GridFrame grid_frame(const Mesh& mesh, double cutoff, bool keep_units) {
     hi[k] = g.corner[k] + (double(f.hi[k]) + 1.0) * v;
     extent = std::max(extent, hi[k] - lo[k]);
   }
-  if (keep_units) {
+  if (keep_units || g.octocloud_frame) {
     f.center = Vec3d(0.0);
     f.scale = 1.0;
   } else {

@@ -142,8 +142,10 @@ TEST_P(VolumeRoundTrip, MeshToFileToOctreeIsTheSameOctree) {
     EXPECT_TRUE(nanovdb::isValid(*g, true, false));
   }
   EXPECT_EQ(volume.grid->name, "density");
+  // The file says it is in octocloud's world frame, so plain --model gives the same octree:
+  // no --keep-units.
+  EXPECT_TRUE(volume.grid->octocloud_frame);
   BuildOptions back;
-  back.keep_units = true;
   back.resolution_from_grid = true;
   // Coverage 0 (a shell leaf with no sample inside) is a leaf too: keep every active voxel.
   back.density_cutoff = t.coverage ? -1.0 : 0.0;
@@ -166,16 +168,21 @@ INSTANTIATE_TEST_SUITE_P(BunnyAndSliver, VolumeRoundTrip,
                                            RoundTrip{".vdb", Fill::Solid, 0.011, false},
                                            RoundTrip{".vdb", Fill::Solid, 0.025, true}));
 
-// Without --keep-units the volume is normalised as a mesh is: the same leaves, placed so that
-// the largest side of their box is 1 (centred), with the voxel size as the leaf edge.
+// A grid without octocloud's frame marker (any other program's) is normalised as a mesh is,
+// unless --keep-units: the same leaves, placed so that the largest side of their box is 1
+// (centred), with the voxel size as the leaf edge.
 TEST(VolumeModel, NormalisedPlacementKeepsTheVoxels) {
   VolumeDir dir;
   const Octree tree = bunny_tree(0.02, Fill::Solid);
   const std::string path = dir.path("b.nvdb");
   write_leaves_nanovdb(path, tree, export_values(tree, ExportDensity::One));
+  Mesh foreign = load_mesh(path);
+  auto unmarked = std::make_shared<DensityGrid>(*foreign.grid);
+  unmarked->octocloud_frame = false;
+  foreign.grid = unmarked;
   BuildOptions back;
   back.resolution_from_grid = true;
-  const Octree again = build_octree(load_mesh(path), back);
+  const Octree again = build_octree(foreign, back);
   EXPECT_EQ(again.header.leaf_count, tree.header.leaf_count);
   const CellBox b = again.leaf_cells_box();
   uint32_t widest = 0;
