@@ -16,6 +16,7 @@ struct RenderFlags {
   std::string tile, spp_range;  // render only: one part of a split render (app/render_part.h)
   std::string res;              // --res, read by parse_decimal (strtod), as the viewer does
   std::string grid;             // --grid NAME: a volume model's grid
+  std::string interpolation;    // --interpolation box|linear
   double density_cutoff = 0;
   CLI::Option* o_cutoff = nullptr;
   bool keep_units = false;

@@ -65,6 +65,7 @@ void add_render_flags(CLI::App& cmd, RenderFlags& f) {
                  "volume models: the grid to render (default 'density', else the only float grid)");
   f.o_cutoff = cmd.add_option("--density-cutoff", f.density_cutoff, build("density_cutoff"));
   cmd.add_flag("--keep-units", f.keep_units, build("keep_units"));
+  cmd.add_option("--interpolation", f.interpolation, build("interpolation"));
   f.o_res = cmd.add_option("--res", f.res, build("resolution"));
   cmd.add_option("--fill", f.fill, build("fill"));
   f.o_mb = cmd.add_option("--max-octree-mb", f.max_octree_mb, build("max_octree_mb"));
@@ -171,6 +172,8 @@ RenderJob make_job(const RenderFlags& f, const std::string& default_scene) {
     job.build.density_cutoff = f.density_cutoff;
   }
   if (f.keep_units) job.build.keep_units = true;
+  if (!f.interpolation.empty())
+    job.build.interpolation = parse_enum(kInterpolationNames, f.interpolation, "--interpolation");
   if (!f.fill.empty()) job.build.fill = parse_fill(f.fill);
   if (f.o_mb && f.o_mb->count()) {
     if (!(f.max_octree_mb > 0.0) || !std::isfinite(f.max_octree_mb))

@@ -23,6 +23,9 @@ constexpr Field<BuildOptions> kBuildFields[] = {
                       "volume models (.vdb, .nvdb): voxels with a density above this become leaves"),
   Field<BuildOptions>("keep_units", &BuildOptions::keep_units,
                       "volume models: keep the file's world units (no centring or scaling)"),
+  Field<BuildOptions>("interpolation", enum_access<&BuildOptions::interpolation, kInterpolationNames>(),
+                      "volume models: box, the density constant in each leaf; linear, blended "
+                      "between voxel centres (trilinear, as Blender and NanoVDB read a grid)"),
   Field<BuildOptions>("resolution_from_grid", &BuildOptions::resolution_from_grid,
                       "volume models: leaves of the grid's own voxel size (a scene without a "
                       "resolution, or the default scene with --model)")

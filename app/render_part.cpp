@@ -123,6 +123,7 @@ std::string octree_content_hash(const Octree& tree) {
   hash_bytes(h, tree.leaf_codes);
   hash_bytes(h, tree.coverage);
   hash_bytes(h, tree.density);
+  if (!tree.density_corners.empty()) hash_bytes(h, tree.density_corners);  // linear volumes
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
   return text;

@@ -27,6 +27,7 @@ struct BuildOptions {
   double density_cutoff = 0.0;
   bool resolution_from_grid = false;
   bool keep_units = false;
+  Interpolation interpolation = Interpolation::Box;  // how the density varies inside a leaf
   std::string grid_name;  // which grid of the file (load_mesh's GridSelection); empty: the default
   // Which flag set that budget, for the refusal's message ("" : --max-octree-mb).
   std::string budget_note;

@@ -74,6 +74,65 @@ RootPlacement place_root(const DensityGrid& g, const GridFrame& f, double r, boo
   throw Error(s.str());
 }
 
+// Interpolation::Linear: the voxels (cell codes, sorted, with their densities) become the cells
+// between voxel centres. Cell d of the new root spans the centres of voxels d - 1 + e, e in
+// {0, 1}^3, so the root moves by half a leaf (root_min - r / 2) and grows a level when a voxel
+// sits in its last cell; a cell is a leaf when any of its 8 corner voxels is one (the trilinear
+// field is zero elsewhere). Corner values come from the voxels by binary search, 0 where none.
+void to_linear_cells(OctreeHeader& h, std::vector<uint64_t>& codes, std::vector<float>& density,
+                     std::vector<float>& corners, const std::atomic<bool>* cancel) {
+  uint32_t top = 0;
+  for (uint64_t c : codes) {
+    uint32_t x, y, z;
+    morton_decode(c, x, y, z);
+    top = std::max(top, std::max(x, std::max(y, z)));
+  }
+  uint32_t depth = h.depth;
+  if (uint64_t(top) + 1 >= (uint64_t(1) << depth)) ++depth;
+  if (depth > uint32_t(kMaxOctreeDepth)) {
+    std::ostringstream s;
+    s << "linear interpolation needs one more level than the " << kMaxOctreeDepth
+      << " an octree has at resolution " << h.resolution << ": use a coarser --res";
+    throw Error(s.str());
+  }
+  std::vector<uint64_t> cells;
+  cells.reserve(codes.size() * 8);
+  for (size_t i = 0; i < codes.size(); ++i) {
+    if ((i & 0xffff) == 0) throw_if_cancelled(cancel);
+    uint32_t x, y, z;
+    morton_decode(codes[i], x, y, z);
+    for (uint32_t e = 0; e < 8; ++e)
+      cells.push_back(morton_encode(x + (e & 1u), y + ((e >> 1) & 1u), z + (e >> 2)));
+  }
+  tbb::parallel_sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  throw_if_cancelled(cancel);
+  std::vector<float> mean(cells.size());
+  corners.assign(cells.size() * 8, 0.0f);
+  for (size_t i = 0; i < cells.size(); ++i) {
+    if ((i & 0xffff) == 0) throw_if_cancelled(cancel);
+    uint32_t x, y, z;
+    morton_decode(cells[i], x, y, z);
+    double sum = 0.0;
+    for (uint32_t e = 0; e < 8; ++e) {
+      const uint32_t cx = x + (e & 1u), cy = y + ((e >> 1) & 1u), cz = z + (e >> 2);
+      if (cx == 0 || cy == 0 || cz == 0) continue;  // voxel -1: none
+      const uint64_t code = morton_encode(cx - 1, cy - 1, cz - 1);
+      const auto it = std::lower_bound(codes.begin(), codes.end(), code);
+      if (it == codes.end() || *it != code) continue;
+      const float v = density[size_t(it - codes.begin())];
+      corners[i * 8 + e] = v;
+      sum += double(v);
+    }
+    mean[i] = float(sum * 0.125);
+  }
+  for (int k = 0; k < 3; ++k) h.root_min[k] -= 0.5 * h.resolution;
+  h.depth = depth;
+  h.root_size = std::ldexp(h.resolution, int(depth));
+  codes.swap(cells);
+  density.swap(mean);
+}
+
 }  // namespace
 
 GridFrame grid_frame(const Mesh& mesh, double cutoff, bool keep_units) {
@@ -139,18 +198,26 @@ double grid_resolution(const GridFrame& f, const BuildOptions& opt) {
   return r;
 }
 
-OctreeEstimate estimate_grid_octree(const GridFrame& f, double r) {
+OctreeEstimate estimate_grid_octree(const GridFrame& f, double r, Interpolation interpolation) {
   OctreeEstimate e;
   const double n = double(f.voxels);
   const bool native = std::fabs(r - f.voxel_world) <= kNativeTolerance * f.voxel_world;
   double box = 1.0;
   for (int k = 0; k < 3; ++k)
     box *= std::ceil((double(f.hi[k]) - double(f.lo[k]) + 1.0) * f.voxel_world / r) + 1.0;
-  const double leaves = native ? n : std::min(n * 8.0, box);
+  const double voxel_leaves = native ? n : std::min(n * 8.0, box);
+  // Linear: the cells between voxel centres, at most 8 a voxel and one more layer than the box.
+  double box1 = 1.0;
+  for (int k = 0; k < 3; ++k)
+    box1 *= std::ceil((double(f.hi[k]) - double(f.lo[k]) + 1.0) * f.voxel_world / r) + 2.0;
+  const bool linear = interpolation == Interpolation::Linear;
+  const double leaves = linear ? std::min(voxel_leaves * 8.0, box1) : voxel_leaves;
   e.leaves = uint64_t(std::min(leaves, 1.8e19));
   // Leaf codes (8), densities (4), nodes (at most one a leaf, 8), the light cache (4); the sort's
-  // copy of the codes at native resolution, the accumulation map's entries (about 64) when coarser.
-  const double bytes = leaves * (8.0 + 4.0 + 8.0 + 4.0) + (native ? n * 12.0 : leaves * 64.0);
+  // copy of the codes at native resolution, the accumulation map's entries (about 64) when coarser;
+  // linear: 8 corner values a leaf (32) and the 8 candidate cells a voxel (64) before the sort.
+  double bytes = voxel_leaves * (8.0 + 4.0 + 8.0 + 4.0) + (native ? n * 12.0 : voxel_leaves * 64.0);
+  if (linear) bytes += leaves * (8.0 + 4.0 + 8.0 + 4.0 + 32.0) + voxel_leaves * 64.0;
   e.bytes = uint64_t(std::min(bytes, 1.8e19));
   e.root_size = r;
   return e;
@@ -165,7 +232,7 @@ Octree build_octree_from_grid(const Mesh& mesh, const BuildOptions& opt) {
   const double r = grid_resolution(f, opt);
   const bool native = r == f.voxel_world;
   const double budget = opt.max_octree_mb * 1048576.0;
-  const OctreeEstimate est = estimate_grid_octree(f, r);
+  const OctreeEstimate est = estimate_grid_octree(f, r, opt.interpolation);
   if (double(est.bytes) > budget) {
     std::ostringstream s;
     s.precision(6);
@@ -176,7 +243,7 @@ Octree build_octree_from_grid(const Mesh& mesh, const BuildOptions& opt) {
     if (!opt.budget_note.empty()) s << " (" << opt.budget_note << ")";
     for (int j = 1; j <= 80; ++j) {
       const double rj = r * std::pow(2.0, j / 8.0);
-      if (double(estimate_grid_octree(f, rj).bytes) <= budget) {
+      if (double(estimate_grid_octree(f, rj, opt.interpolation).bytes) <= budget) {
         s << "; the finest resolution that fits is --res " << rj;
         break;
       }
@@ -275,11 +342,15 @@ Octree build_octree_from_grid(const Mesh& mesh, const BuildOptions& opt) {
   }
   if (codes.empty()) throw Error(mesh.source + ": no leaf cells");
   if (codes.size() > 0xffffffffull) throw Error("too many leaves for 32-bit indices");
+  std::vector<float> corners;
+  if (opt.interpolation == Interpolation::Linear)
+    to_linear_cells(h, codes, density, corners, opt.cancel);
   if (opt.progress) opt.progress(0.8f);
   build_levels(tree, std::move(codes));
   h.leaf_box = tree.leaf_cells_box();
   build_bricks(tree);
   tree.density = std::move(density);
+  tree.density_corners = std::move(corners);
   if (opt.progress) opt.progress(1.0f);
   tree.build_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

@@ -15,6 +15,13 @@
 // volume (voxels at or under the cutoff count as 0); a leaf exists where a voxel above the cutoff
 // shares more than 1e-9 of a voxel's volume with it (rounding at shared faces is not an overlap).
 // A finer resolution than the voxel size is refused, naming it.
+//
+// Interpolation::Linear (BuildOptions::interpolation) then reads those leaf densities as values
+// at the leaf centres and blends them trilinearly, as OpenVDB's, NanoVDB's and Cycles' samplers
+// do: each leaf of the built octree is the cell between 8 neighbouring centres (the root moves
+// by half a leaf, and grows a level if it must), a leaf wherever one of its 8 corners is a voxel,
+// with the 8 corner values (Octree::density_corners, 0 where there is no voxel) and their mean
+// as its density. Up to 8 times the leaves, and 9 floats a leaf instead of 1.
 #pragma once
 
 #include <cstdint>
@@ -41,7 +48,9 @@ GridFrame grid_frame(const Mesh& mesh, double density_cutoff, bool keep_units);
 double grid_resolution(const GridFrame& f, const BuildOptions& opt);
 
 // Estimated leaves and peak bytes of the build at leaf edge r (world units, >= the voxel size).
-OctreeEstimate estimate_grid_octree(const GridFrame& f, double r);
+// Linear interpolation counts the cells between voxel centres.
+OctreeEstimate estimate_grid_octree(const GridFrame& f, double r,
+                                    Interpolation interpolation = Interpolation::Box);
 
 Octree build_octree_from_grid(const Mesh& mesh, const BuildOptions& opt);
 

@@ -46,6 +46,14 @@ static_assert(sizeof(OctreeBrick) == 16, "a brick is 16 bytes");
 enum class Fill { Shell, Solid };
 constexpr EnumName<Fill> kFillNames[] = {{Fill::Shell, "shell"}, {Fill::Solid, "solid"}};
 
+// How a volume model's density varies inside the octree (octree/build_grid.h): box, constant in
+// each leaf (a leaf is a voxel, or the box filter of voxels); linear, the trilinear blend of the
+// values at voxel centres, as OpenVDB's, NanoVDB's and Cycles' samplers read a grid (each leaf is
+// then the cell between 8 voxel centres, with its 8 corner values).
+enum class Interpolation { Box, Linear };
+constexpr EnumName<Interpolation> kInterpolationNames[] = {{Interpolation::Box, "box"},
+                                                           {Interpolation::Linear, "linear"}};
+
 // A box of leaf cells, [lo, hi) per axis (leaf units from the root's minimum corner).
 struct CellBox {
   uint32_t lo[3] = {0, 0, 0};
@@ -116,6 +124,10 @@ struct Octree {
   // times it, the opacity model's alpha becomes 1 - (1 - alpha)^density. Host memory beside the
   // nodes; empty for a mesh's octree. Not counted in bytes(): see density_bytes().
   std::vector<float> density;
+  // With Interpolation::Linear, the density at the 8 corners of leaf i: density_corners[8 i + c],
+  // corner c = x + 2 y + 4 z (1: the leaf's maximum side on that axis); density[i] is then their
+  // mean, the trilinear field's average over the leaf. Empty otherwise. Host memory.
+  std::vector<float> density_corners;
   uint32_t brick_base = 0;
   double build_seconds = 0.0;
   // Normalisation applied to the mesh: world = (file - file_center) * scale.
@@ -130,7 +142,9 @@ struct Octree {
   }
   size_t bytes() const { return nodes.size() * sizeof(OctreeNode); }           // the node array
   size_t coverage_bytes() const { return coverage.size() * sizeof(uint8_t); }  // 0 when not built
-  size_t density_bytes() const { return density.size() * sizeof(float); }      // 0: a mesh's
+  size_t density_bytes() const {                                               // 0: a mesh's
+    return (density.size() + density_corners.size()) * sizeof(float);
+  }
   // What the traversal reads (and the renderers upload): the 64-tree, upper levels and bricks.
   size_t traversal_bytes() const { return (upper64.size() + bricks.size()) * sizeof(OctreeBrick); }
   // World-space box of leaf i.

@@ -126,6 +126,10 @@ class BackendRenderer final : public Renderer {
     // A volume model's density, one float a leaf (octree/build_grid.h).
     typename Device::template Buffer<float> density;
     if (!tree.density.empty()) dev_.upload(density, tree.density, "the leaf densities");
+    // A linear volume's 8 corner densities a leaf.
+    typename Device::template Buffer<float> corners;
+    if (!tree.density_corners.empty())
+      dev_.upload(corners, tree.density_corners, "the leaf corner densities");
     dev_.synchronize();  // no kernel still reads the arrays about to be released
     nodes_.swap(nodes);
     bricks_.swap(bricks);
@@ -134,6 +138,8 @@ class BackendRenderer final : public Renderer {
     have_coverage_ = !tree.coverage.empty();
     density_.swap(density);
     have_density_ = !tree.density.empty();
+    corners_.swap(corners);
+    have_corners_ = !tree.density_corners.empty();
     header_ = tree.header;
     brick_base_ = tree.brick_base;
     have_tree_ = true;
@@ -165,6 +171,8 @@ class BackendRenderer final : public Renderer {
       have_coverage_ = tree.coverage != nullptr;
       density_.resize(0, "the leaf densities");  // GPU builds are of meshes only
       have_density_ = false;
+      corners_.resize(0, "the leaf corner densities");
+      have_corners_ = false;
       header_ = tree.header;
       brick_base_ = tree.brick_base;
       have_tree_ = true;
@@ -302,7 +310,8 @@ class BackendRenderer final : public Renderer {
     const OctreeView view{header_, nullptr, bricks_.get(), brick_base_, nodes_.get()};
     return make_render_params(view, cache_valid_ ? cache_.get() : nullptr,
                               have_coverage_ ? coverage_.get() : nullptr,
-                              have_density_ ? density_.get() : nullptr, scene_, camera_, frame_);
+                              have_density_ ? density_.get() : nullptr, scene_, camera_, frame_,
+                              have_corners_ ? corners_.get() : nullptr);
   }
   // Only a beauty render of the opacity model with the cache estimator reads the cache: AOVs,
   // shadow rays and the physical medium never build it. Deferred (the viewer builds the cache on
@@ -331,6 +340,7 @@ class BackendRenderer final : public Renderer {
   typename Device::template Buffer<uint64_t> leaf_codes_;
   typename Device::template Buffer<uint8_t> coverage_;
   typename Device::template Buffer<float> density_;  // a volume model's, one a leaf
+  typename Device::template Buffer<float> corners_;  // a linear volume's, eight a leaf
   typename Device::template Buffer<float> cache_;
   LightCacheBuilder<Device> cache_builder_;  // after dev_
   OctreeHeader header_{};
@@ -340,6 +350,7 @@ class BackendRenderer final : public Renderer {
   RenderStats stats_{};
   bool have_tree_ = false, have_frame_ = false, cache_valid_ = false, have_coverage_ = false;
   bool have_density_ = false;
+  bool have_corners_ = false;
   bool cache_deferred_ = false;
   LightCacheMethod cache_method_ = LightCacheMethod::Stratified;
 };

@@ -28,6 +28,10 @@ struct RenderParams {
   // physical medium's sigma_t (whatever Scene::density says) and turns the opacity model's alpha
   // into 1 - (1 - alpha)^density (docs/method.md, section 1b).
   const float* density = nullptr;
+  // Per leaf, 8 corner densities of a linearly interpolated volume (Octree::density_corners), or
+  // null: the physical medium then blends them trilinearly inside each leaf (render/medium.h);
+  // the opacity model and the light cache read the leaf's mean (density).
+  const float* density_corners = nullptr;
   Scene scene;
   CameraFrame camera;
   uint32_t seed = 1;
@@ -105,7 +109,7 @@ template <bool G>
 OC_HD OC_INLINE LeafExtinction leaf_extinction(const RenderParams& p) {
   return LeafExtinction{p.scene.sigma_t,
                         p.scene.density == Density::Coverage ? p.coverage : nullptr,
-                        G ? p.density : nullptr};
+                        G ? p.density : nullptr, G ? p.density_corners : nullptr};
 }
 
 // Transmittance from point x to point y through the cloud (and 0 if the sphere or the ground

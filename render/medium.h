@@ -1,9 +1,12 @@
 // The physical medium (docs/method.md, section 7), written once for both backends: extinction
 // sigma_t per world unit, constant inside each leaf (times the leaf's coverage with
-// Density::Coverage), zero outside the leaves. Along a ray the optical depth is piecewise linear
-// in t, so it is read off the traversal's leaf intervals exactly: transmittance is
-// exp(-optical depth) (no tracking noise) and a free-flight distance is sampled by inverting it
-// inside the leaf where it falls (no majorant, no null collisions, no ray marching).
+// Density::Coverage, or a volume model's density), zero outside the leaves; or, for a volume
+// built with linear interpolation, sigma_t times the trilinear blend of the leaf's 8 corner
+// densities, whose optical depth along a chord is the integral of a cubic (exact, no sampling).
+// Along a ray the optical depth is piecewise linear in t, so it is read off the traversal's leaf
+// intervals exactly: transmittance is exp(-optical depth) (no tracking noise) and a free-flight
+// distance is sampled by inverting it inside the leaf where it falls (no majorant, no null
+// collisions, no ray marching).
 //
 // Precision: the traversal decides which leaves a ray passes (octree/traversal.h); the chord of
 // each is recomputed here in double from the leaf's box (planes root_min + k * resolution, the
@@ -92,6 +95,10 @@ struct LeafExtinction {
   float sigma_t;
   const uint8_t* coverage;  // per leaf, q / 255 of the leaf inside the solid; null: uniform
   const float* density;     // per leaf, a volume model's density (octree/build_grid.h); or null
+  // A linearly interpolated volume's 8 corner densities a leaf (Octree::density_corners), or
+  // null: the extinction inside a leaf is then sigma_t times their trilinear blend (the
+  // visitors below call linear_chord instead of operator()).
+  const float* corners = nullptr;
   OC_HD double operator()(uint32_t leaf) const {
     if (density) return double(sigma_t) * double(density[leaf]);
     return coverage ? double(sigma_t) * (double(coverage[leaf]) * (1.0 / 255.0)) : double(sigma_t);
@@ -100,7 +107,7 @@ struct LeafExtinction {
 
 // The ray in double, for exact-as-double chords through leaf boxes.
 struct RayChords {
-  double o[3], inv[3], root_min[3], res;
+  double o[3], dir[3], inv[3], root_min[3], res, inv_res;
   double length;   // |d|, world units per unit of t
   bool moving[3];  // d_k != 0
   OC_HD RayChords(const OctreeHeader& h, const Ray& ray) {
@@ -112,9 +119,11 @@ struct RayChords {
     root_min[1] = h.root_min.y;
     root_min[2] = h.root_min.z;
     res = h.resolution;
+    inv_res = 1.0 / h.resolution;
     double l2 = 0.0;
     for (int k = 0; k < 3; ++k) {
       moving[k] = d[k] != 0.0f;
+      dir[k] = d[k];
       inv[k] = moving[k] ? 1.0 / double(d[k]) : 0.0;
       l2 += double(d[k]) * double(d[k]);
     }
@@ -135,6 +144,85 @@ struct RayChords {
     }
   }
 };
+
+// The trilinear density along a chord, as a cubic in the chord's parameter s in [0, 1]:
+// density(s) = c[0] + c[1] s + c[2] s^2 + c[3] s^3 (exact in real arithmetic: each axis's weight
+// is linear in s, so the blend of 8 corners is a product of three linear factors).
+struct ChordCubic {
+  double c[4];
+  // The integral of the density over [0, s] (s in [0, 1]); over the chord: integral(1).
+  OC_HD double integral(double s) const {
+    return s * (c[0] + s * (0.5 * c[1] + s * (c[2] * (1.0 / 3.0) + s * 0.25 * c[3])));
+  }
+  OC_HD double at(double s) const { return c[0] + s * (c[1] + s * (c[2] + s * c[3])); }
+  // The s in [0, 1] where integral(s) = y, for 0 <= y <= integral(1): Newton's method on the
+  // non-decreasing integral, kept inside a shrinking bracket (bisection where Newton leaves it or
+  // the density is 0); to double rounding within at most 64 steps (a handful in practice).
+  OC_HD double solve(double y) const {
+    const double total = integral(1.0);
+    double lo = 0.0, hi = 1.0;
+    double s = total > 0.0 ? dmin_nn(1.0, y / total) : 0.5;
+    for (int i = 0; i < 64; ++i) {
+      const double g = integral(s) - y;
+      if (g > 0.0)
+        hi = s;
+      else
+        lo = s;
+      const double f = at(s);
+      double next = f > 0.0 ? s - g / f : 0.5 * (lo + hi);
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      if (next == s || hi - lo <= 1e-15) return next;
+      s = next;
+    }
+    return s;
+  }
+};
+
+// The cubic of the trilinear blend of the 8 corner values v (corner x + 2 y + 4 z) along the
+// chord [t_in, t_out] of a ray through the leaf cell `cell`: the local coordinates (0 to 1 across
+// the leaf) run linearly from a at t_in to a + b at t_out, clamped into the leaf.
+OC_HD OC_INLINE ChordCubic trilinear_chord(const RayChords& ch, const uint32_t cell[3],
+                                           const float* v, double t_in, double t_out) {
+  double a[3], b[3];
+  for (int k = 0; k < 3; ++k) {
+    const double lo = ch.root_min[k] + double(cell[k]) * ch.res;
+    const double u0 = (ch.o[k] + t_in * ch.dir[k] - lo) * ch.inv_res;
+    const double u1 = (ch.o[k] + t_out * ch.dir[k] - lo) * ch.inv_res;
+    a[k] = dmin_nn(1.0, dmax_nn(0.0, u0));
+    b[k] = dmin_nn(1.0, dmax_nn(0.0, u1)) - a[k];
+  }
+#if OC_ON_DEVICE
+  // Two 16-byte loads (a leaf's 8 corners are 32 bytes, 32-byte aligned in the device buffer).
+  const float4 va = __ldg(reinterpret_cast<const float4*>(v));
+  const float4 vb = __ldg(reinterpret_cast<const float4*>(v) + 1);
+  const float w[8] = {va.x, va.y, va.z, va.w, vb.x, vb.y, vb.z, vb.w};
+#else
+  const float* w = v;
+#endif
+  // Along x: four linear polynomials p[yz] = v0 + (v1 - v0) (a_x + b_x s).
+  double p0[4], p1[4];
+  for (int j = 0; j < 4; ++j) {
+    const double v0 = w[2 * j], dv = double(w[2 * j + 1]) - v0;
+    p0[j] = v0 + dv * a[0];
+    p1[j] = dv * b[0];
+  }
+  // Along y: two quadratics q[z] = p[0z] + (p[1z] - p[0z]) (a_y + b_y s).
+  double q[2][3];
+  for (int z = 0; z < 2; ++z) {
+    const double d0 = p0[2 * z + 1] - p0[2 * z], d1 = p1[2 * z + 1] - p1[2 * z];
+    q[z][0] = p0[2 * z] + d0 * a[1];
+    q[z][1] = p1[2 * z] + d0 * b[1] + d1 * a[1];
+    q[z][2] = d1 * b[1];
+  }
+  // Along z: the cubic q[0] + (q[1] - q[0]) (a_z + b_z s).
+  const double e0 = q[1][0] - q[0][0], e1 = q[1][1] - q[0][1], e2 = q[1][2] - q[0][2];
+  ChordCubic r;
+  r.c[0] = q[0][0] + e0 * a[2];
+  r.c[1] = q[0][1] + e0 * b[2] + e1 * a[2];
+  r.c[2] = q[0][2] + e1 * b[2] + e2 * a[2];
+  r.c[3] = e2 * b[2];
+  return r;
+}
 
 // exp(-tau) as a float, 0 past the float range.
 OC_HD OC_INLINE float transmittance_of(double tau) {
@@ -163,7 +251,14 @@ struct OpticalDepthVisitor {
   OC_HD bool operator()(uint32_t leaf, float, float, const uint32_t* cell) {
     double t_in, t_out;
     chords.interval(cell, tmin, tmax, t_in, t_out);
-    if (t_out > t_in) tau += sigma(leaf) * (t_out - t_in) * chords.length;
+    if (t_out > t_in) {
+      if (sigma.corners)
+        tau += double(sigma.sigma_t) * (t_out - t_in) * chords.length *
+               trilinear_chord(chords, cell, sigma.corners + 8 * size_t(leaf), t_in, t_out)
+                   .integral(1.0);
+      else
+        tau += sigma(leaf) * (t_out - t_in) * chords.length;
+    }
     if (roulette_tau > 0.0) {
       const double excess = tau - paid - roulette_tau;
       if (excess > 0.0) {
@@ -194,6 +289,18 @@ struct FreeFlightVisitor {
     double t_in, t_out;
     chords.interval(cell, tmin, tmax, t_in, t_out);
     if (!(t_out > t_in)) return true;
+    if (sigma.corners) {  // a linear volume: invert the cubic's integral inside the leaf
+      const ChordCubic f =
+          trilinear_chord(chords, cell, sigma.corners + 8 * size_t(leaf), t_in, t_out);
+      const double k = double(sigma.sigma_t) * (t_out - t_in) * chords.length;
+      const double dtau = k * f.integral(1.0);
+      if (tau + dtau < target || !(dtau > 0.0)) {
+        tau += dtau;
+        return true;
+      }
+      t_hit = dmin_nn(dmax_nn(t_in + f.solve((target - tau) / k) * (t_out - t_in), t_in), t_out);
+      return false;
+    }
     const double rate = sigma(leaf) * chords.length;  // optical depth per unit of t
     const double dtau = rate * (t_out - t_in);
     if (tau + dtau < target || !(rate > 0.0)) {  // an empty leaf (coverage 0) never collides

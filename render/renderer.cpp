@@ -30,7 +30,7 @@ BackendMemory backend_memory(const Octree& tree, const Scene& scene, const Frame
       on_device ? (tree.device->coverage ? tree.header.leaf_count : 0) : tree.coverage.size();
   const uint64_t upper = on_device ? tree.device->upper64_count : tree.upper64.size();
   m.octree = (upper + bricks) * sizeof(OctreeBrick) + codes * sizeof(uint64_t) + coverage +
-             tree.density.size() * sizeof(float);
+             tree.density_bytes();
   const uint64_t pixels = uint64_t(frame.width) * uint64_t(frame.band_rows());
   m.film = pixels * (kFilmSlots * sizeof(double) + 4u);
   if (frame.aov == Aov::Beauty && reads_light_cache(scene))
@@ -40,12 +40,14 @@ BackendMemory backend_memory(const Octree& tree, const Scene& scene, const Frame
 
 RenderParams make_render_params(const OctreeView& tree, const float* light_cache,
                                 const uint8_t* coverage, const float* density, const Scene& scene,
-                                const Camera& camera, const FrameSettings& frame) {
+                                const Camera& camera, const FrameSettings& frame,
+                                const float* density_corners) {
   RenderParams p;
   p.tree = tree;
   p.light_cache = reads_light_cache(scene) ? light_cache : nullptr;
   p.coverage = coverage;
   p.density = density;
+  p.density_corners = density_corners;
   p.scene = scene;
   p.camera = make_camera_frame(camera, frame.width, frame.height);
   p.seed = frame.seed;

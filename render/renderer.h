@@ -131,7 +131,8 @@ std::unique_ptr<Renderer> make_cpu_renderer();
 // backend's memory, or null (the octree was built without it).
 RenderParams make_render_params(const OctreeView& tree, const float* light_cache,
                                 const uint8_t* coverage, const float* density, const Scene& scene,
-                                const Camera& camera, const FrameSettings& frame);
+                                const Camera& camera, const FrameSettings& frame,
+                                const float* density_corners = nullptr);
 
 // Whether a scene's beauty render reads the per-leaf light cache: the opacity model with the
 // cache estimator.

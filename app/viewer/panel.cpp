@@ -116,10 +116,19 @@ void confirm_build_popup(const PanelInfo& info, PanelActions& a) {
 void octree_section(ViewSettings& s, const PanelInfo& info, PanelActions& a) {
   if (!ImGui::CollapsingHeader("Octree", ImGuiTreeNodeFlags_DefaultOpen)) return;
   resolution_field(s, info, a);  // a decimal entry and slider (app/viewer/panel_file.cpp)
-  int fill = s.fill == Fill::Solid ? 1 : 0;
-  if (ImGui::Combo("fill", &fill, "shell\0solid\0")) {
-    s.fill = fill == 1 ? Fill::Solid : Fill::Shell;
-    a.rebuild = true;
+  if (!info.volume_model) {      // a mesh: the surface's leaves, or the solid's
+    int fill = s.fill == Fill::Solid ? 1 : 0;
+    if (ImGui::Combo("fill", &fill, "shell\0solid\0")) {
+      s.fill = fill == 1 ? Fill::Solid : Fill::Shell;
+      a.rebuild = true;
+    }
+  } else {  // a volume: every voxel is a leaf; how the density varies inside one
+    int linear = s.volume.interpolation == Interpolation::Linear ? 1 : 0;
+    if (ImGui::Combo("interpolation", &linear, "box\0linear\0")) {
+      s.volume.interpolation = linear == 1 ? Interpolation::Linear : Interpolation::Box;
+      a.rebuild = true;
+    }
+    row_tooltip(field_row(kBuildFields, "interpolation"));
   }
   if (info.building) {
     ImGui::ProgressBar(info.build_progress, ImVec2(-1.0f, 0.0f), info.build_stage.c_str());
@@ -127,7 +136,9 @@ void octree_section(ViewSettings& s, const PanelInfo& info, PanelActions& a) {
   if (!info.build_error.empty()) wrapped_colored(kRed, info.build_error);
   if (info.tree.present) {
     ImGui::Text("r %s  %s  depth %u", decimal_text(info.tree.resolution).c_str(),
-                fill_name(info.tree.fill), info.tree.depth);
+                info.tree.volume ? enum_name(kInterpolationNames, info.tree.interpolation)
+                                 : fill_name(info.tree.fill),
+                info.tree.depth);
     ImGui::Text("%u nodes, %u leaves", info.tree.nodes, info.tree.leaves);
     ImGui::Text("%s, built in %.2f s", human_bytes(double(info.tree.bytes)).c_str(),
                 info.tree.build_seconds);

@@ -73,6 +73,8 @@ ShownView ViewerHandoff::shown_view(int fw, int fh) const {
   v.model = model_.model_path();
   v.resolution = p.tree.present ? p.tree.resolution : settings_.resolution;
   v.fill = p.tree.present ? p.tree.fill : settings_.fill;
+  v.volume = settings_.volume;
+  if (p.tree.present && p.tree.volume) v.volume.interpolation = p.tree.interpolation;
   v.scene = settings_.scene;
   v.camera = render_.shown_camera(settings_.camera);
   v.frame = render_.frame_settings();

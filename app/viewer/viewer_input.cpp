@@ -115,6 +115,7 @@ void ViewerApp::handle_actions(const PanelActions& a) {
     pending_build_.reset();
     settings_.resolution = model_.shown_resolution();
     settings_.fill = model_.shown_fill();
+    settings_.volume.interpolation = model_.shown_interpolation();
   }
   if (a.rebuild) request_rebuild();
   handoff_.apply(a.file, layout_.image.w, layout_.image.h);  // a saved scene: the image's size
@@ -138,16 +139,19 @@ UndoState ViewerApp::undo_state() const {
   u.scene = settings_.scene;
   u.resolution = settings_.resolution;
   u.fill = settings_.fill;
+  u.interpolation = settings_.volume.interpolation;
   u.exposure = settings_.exposure;
   u.target_spp = settings_.target_spp;
   return u;
 }
 
 void ViewerApp::apply_undo_state(const UndoState& u) {
-  const bool octree = u.resolution != settings_.resolution || u.fill != settings_.fill;
+  const bool octree = u.resolution != settings_.resolution || u.fill != settings_.fill ||
+                      u.interpolation != settings_.volume.interpolation;
   settings_.scene = u.scene;
   settings_.resolution = u.resolution;
   settings_.fill = u.fill;
+  settings_.volume.interpolation = u.interpolation;
   settings_.exposure = u.exposure;
   settings_.target_spp = u.target_spp;
   if (octree) request_rebuild();

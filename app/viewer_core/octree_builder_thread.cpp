@@ -99,12 +99,13 @@ BuildResult OctreeBuilderThread::execute(const BuildRequest& r, uint64_t id) {
       set_stage("loading mesh");
       // Never blocks on a FIFO or a device (refused at once) and never reads or allocates past
       // the memory budget: a bad drop leaves the old model rendering, its message shown.
-      out.mesh = std::make_shared<const Mesh>(
-          load_mesh(r.model_path, read_limits_for_budget(memory_mb), GridSelection{r.grid_name}));
+      out.mesh = std::make_shared<const Mesh>(load_mesh(
+          r.model_path, read_limits_for_budget(memory_mb), GridSelection{r.volume.grid_name}));
       out.loaded_mesh = true;
       if (out.mesh->grid) {
         // A volume's finest leaf is its voxel (octree/build_grid.h): the slider stops there.
-        out.finest_shell = out.finest_solid = grid_frame(*out.mesh, 0.0, false).voxel_world;
+        out.finest_shell = out.finest_solid =
+            grid_frame(*out.mesh, r.volume.density_cutoff, r.volume.keep_units).voxel_world;
       } else {
         set_stage("finding the finest resolution within the budget");
         const NormalizedMesh nm = normalize_mesh(*out.mesh);
@@ -123,7 +124,10 @@ BuildResult OctreeBuilderThread::execute(const BuildRequest& r, uint64_t id) {
     options.fill = r.fill;
     options.coverage = r.coverage;
     options.resolution_from_grid = r.resolution_from_grid && out.loaded_mesh;
-    options.grid_name = r.grid_name;
+    options.grid_name = r.volume.grid_name;
+    options.density_cutoff = r.volume.density_cutoff;
+    options.keep_units = r.volume.keep_units;
+    options.interpolation = r.volume.interpolation;
     options.max_octree_mb = octree_budget_mb(r, memory_mb, *out.mesh);
     if (options.max_octree_mb < r.max_octree_mb)
       options.budget_note = "what --max-memory-mb leaves after the mesh";

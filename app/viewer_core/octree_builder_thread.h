@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "app/backend_octree.h"
+#include "app/viewer_core/volume_choices.h"
 #include "app/viewer_core/wireframe_boxes.h"
 #include "mesh/mesh.h"
 #include "octree/build.h"
@@ -32,7 +33,7 @@ struct BuildRequest {
   // A volume model (.vdb, .nvdb): build at the grid's own voxel size (a model just loaded), and
   // which grid to read (empty: 'density', else the only float grid).
   bool resolution_from_grid = false;
-  std::string grid_name;
+  VolumeChoices volume;  // grid, cutoff, units, interpolation (app/viewer_core/view_settings.h)
 };
 
 struct BuildResult {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "app/render_job.h"
+#include "app/viewer_core/volume_choices.h"
 
 namespace oc {
 
@@ -16,6 +17,7 @@ struct ShownView {
   std::string model;
   double resolution = 0.02;  // the shown octree's leaf edge (the double --res parses)
   Fill fill = Fill::Shell;
+  VolumeChoices volume;  // a volume model's build choices (the shown octree's interpolation)
   Scene scene;
   Camera camera;        // the camera of the shown image
   FrameSettings frame;  // seed, jitter, AOV; width and height are the full framebuffer's

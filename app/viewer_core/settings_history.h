@@ -18,11 +18,12 @@ struct UndoState {
   Scene scene;
   double resolution = 0.02;
   Fill fill = Fill::Shell;
+  Interpolation interpolation = Interpolation::Box;  // a volume model's
   float exposure = 1.0f;
   uint32_t target_spp = 64;
   bool operator==(const UndoState& o) const {
     return scene == o.scene && resolution == o.resolution && fill == o.fill &&
-           exposure == o.exposure && target_spp == o.target_spp;
+           interpolation == o.interpolation && exposure == o.exposure && target_spp == o.target_spp;
   }
   bool operator!=(const UndoState& o) const { return !(*this == o); }
 };

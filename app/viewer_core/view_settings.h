@@ -10,6 +10,7 @@
 #include "app/viewer_core/colormap.h"
 #include "app/viewer_core/file_section.h"
 #include "app/viewer_core/panel_layout.h"
+#include "app/viewer_core/volume_choices.h"
 #include "app/viewer_core/wireframe_boxes.h"
 #include "octree/octree.h"
 #include "render/camera.h"
@@ -26,6 +27,7 @@ struct ViewSettings {
   // Requested octree; the shown one changes when its build finishes.
   double resolution = 0.02;  // leaf edge, world units
   Fill fill = Fill::Shell;
+  VolumeChoices volume;
   bool wireframe = false;
   WireframeStyle wire;
   bool screenshot_with_panel = false;
@@ -42,10 +44,13 @@ struct OctreeInfo {
   size_t bytes = 0;
   double build_seconds = 0;
   bool coverage = false;  // built with the per-leaf coverage
+  bool volume = false;    // of a volume model (its interpolation below)
+  Interpolation interpolation = Interpolation::Box;
 };
 
 struct PanelInfo {
   std::string model;
+  bool volume_model = false;  // the loaded model is a volume (.vdb, .nvdb)
   std::string backend, device, display_path, renderer_note;
   std::string gl_renderer;  // GL_RENDERER of the window's context
   uint32_t spp_done = 0;

@@ -19,6 +19,7 @@ void ViewerModel::request_build(const std::string& model_path, const ViewSetting
   r.mesh = mesh_;
   r.resolution = settings.resolution;
   r.fill = settings.fill;
+  r.volume = settings.volume;
   r.coverage = needs_coverage(settings.scene);
   r.max_octree_mb = max_octree_mb_;
   r.max_memory_mb = max_memory_mb_;
@@ -41,7 +42,8 @@ void ViewerModel::rebuild(const ViewSettings& settings) {
   // Nothing to do when the shown octree already has these settings (a click that changes
   // nothing); a running build for other settings is replaced by one for these.
   if (has_octree() && !builder_.busy() && settings.resolution == tree_info_.resolution &&
-      settings.fill == tree_info_.fill && (tree_info_.coverage || !needs_coverage(settings.scene)))
+      settings.fill == tree_info_.fill && same_interpolation(settings) &&
+      (tree_info_.coverage || !needs_coverage(settings.scene)))
     return;
   // A model still loading is loaded with the new settings, not dropped for the old mesh.
   request_build(loading_path_, settings);
@@ -76,19 +78,23 @@ ViewerModel::Change ViewerModel::poll(ViewSettings& settings, OctreeSink& sink) 
     if (has_octree()) {
       settings.resolution = tree_info_.resolution;
       settings.fill = tree_info_.fill;
+      if (tree_info_.volume) settings.volume.interpolation = tree_info_.interpolation;
     }
     return Change::Refused;
   }
   const Octree& tree = *r->tree;
-  tree_info_ = OctreeInfo{true,
-                          tree.header.resolution,
-                          tree.fill,
-                          tree.header.depth,
-                          tree.header.node_count,
-                          tree.header.leaf_count,
-                          tree.bytes(),
-                          tree.build_seconds,
-                          !tree.coverage.empty()};
+  tree_info_ =
+      OctreeInfo{true,
+                 tree.header.resolution,
+                 tree.fill,
+                 tree.header.depth,
+                 tree.header.node_count,
+                 tree.header.leaf_count,
+                 tree.bytes(),
+                 tree.build_seconds,
+                 !tree.coverage.empty(),
+                 !tree.density.empty(),
+                 tree.density_corners.empty() ? Interpolation::Box : Interpolation::Linear};
   wire_ = r->wire;
   model_lo_ = wire_->bounds_lo;
   model_hi_ = wire_->bounds_hi;
@@ -96,14 +102,21 @@ ViewerModel::Change ViewerModel::poll(ViewSettings& settings, OctreeSink& sink) 
   failed_path_.clear();
   settings.resolution = tree.header.resolution;
   settings.fill = tree.fill;
+  if (tree_info_.volume) settings.volume.interpolation = tree_info_.interpolation;
   build_error_.clear();
   if (start) start_error_.clear();
   sink.show_octree(r->tree);
   return r->loaded_mesh ? Change::Model : Change::Octree;
 }
 
+bool ViewerModel::same_interpolation(const ViewSettings& settings) const {
+  // A mesh's octree has no interpolation: any choice is the shown one.
+  return !(mesh_ && mesh_->grid) || settings.volume.interpolation == tree_info_.interpolation;
+}
+
 void ViewerModel::fill_panel(PanelInfo& p, const ViewSettings& settings) const {
   p.model = model_path();
+  p.volume_model = mesh_ && mesh_->grid;
   p.tree = tree_info_;
   p.building = builder_.busy();
   p.build_stage = builder_.stage();
@@ -137,14 +150,15 @@ std::string BuildForecast::question(double resolution, Fill fill) const {
 std::optional<BuildForecast> ViewerModel::forecast(const ViewSettings& settings) const {
   if (!mesh_) return std::nullopt;
   if (tree_info_.present && settings.resolution == tree_info_.resolution &&
-      settings.fill == tree_info_.fill)
+      settings.fill == tree_info_.fill && same_interpolation(settings))
     return std::nullopt;
   const bool volume = mesh_->grid != nullptr;
   if (forecast_mesh_ != mesh_) {
     forecast_nm_ = volume ? NormalizedMesh{} : normalize_mesh(*mesh_);
     if (volume) {
       try {
-        forecast_grid_ = grid_frame(*mesh_, 0.0, false);
+        forecast_grid_ =
+            grid_frame(*mesh_, settings.volume.density_cutoff, settings.volume.keep_units);
       } catch (const Error&) {
         return std::nullopt;  // nothing to build from: the build says why
       }
@@ -154,11 +168,12 @@ std::optional<BuildForecast> ViewerModel::forecast(const ViewSettings& settings)
   BuildOptions o;
   o.resolution = settings.resolution;
   o.fill = settings.fill;
+  o.interpolation = settings.volume.interpolation;
   o.max_octree_mb = max_octree_mb_;
   OctreeEstimate e;
   try {
     if (volume) {
-      e = estimate_grid_octree(forecast_grid_, grid_resolution(forecast_grid_, o));
+      e = estimate_grid_octree(forecast_grid_, grid_resolution(forecast_grid_, o), o.interpolation);
     } else {
       e = estimate_octree(forecast_nm_, o);
     }

@@ -80,12 +80,15 @@ class ViewerModel {
   // The shown octree's resolution and fill (to go back to when a build is declined).
   double shown_resolution() const { return tree_info_.resolution; }
   Fill shown_fill() const { return tree_info_.fill; }
+  Interpolation shown_interpolation() const { return tree_info_.interpolation; }
   // The octree, build, budget and wireframe figures of the panel.
   void fill_panel(PanelInfo& p, const ViewSettings& settings) const;
 
  private:
   void request_build(const std::string& model_path, const ViewSettings& settings);
   void keep_mesh(const BuildResult& r);
+  // The settings' interpolation is the shown octree's (always, for a mesh's).
+  bool same_interpolation(const ViewSettings& settings) const;
 
   std::string start_model_;
   double max_octree_mb_;

@@ -56,27 +56,44 @@ def run(cmd, log):
     return p.stdout, wall
 
 
-def upsample_vdb(src, dst, k):
-    # The grid of src ('density') with every voxel cut into k^3 voxels of its value, same world
-    # placement: Cycles interpolates a grid trilinearly, octocloud holds a leaf's density
-    # constant, and k^3 copies confine the interpolation to bands of one fine voxel around each
-    # face (a ray crossing a band integrates the same optical depth as the step to first order).
+def cycles_grid(src, dst, k):
+    # The grid of src ('density', octocloud's export: one voxel a leaf, octocloud's world frame)
+    # as Cycles 3.4 must be given it to sample the same field, every voxel cut into k^3 voxels of
+    # its value (k = 1: the voxels themselves, for octocloud's linear interpolation).
+    #
+    # Cut (box interpolation, k > 1): Cycles interpolates a grid trilinearly, octocloud holds a
+    # leaf's density constant, and k^3 copies confine the interpolation to bands of one fine voxel
+    # around each face (a ray crossing a band integrates the same optical depth as the step to
+    # first order).
+    #
+    # Cycles 3.4's sampling, measured with check_grid_sampling.py (a single voxel of density 1,
+    # orthographic transmittance profiles against the trilinear tent): it puts voxel i's value at
+    # index i + 1/2, half a voxel off OpenVDB's convention (the centre at index i), and it blends
+    # wrongly where an index coordinate is negative (the profile loses 14% of its optical depth
+    # there). So the grid is re-indexed to start at index 2 (a zero border of one voxel, every
+    # voxel stored, index 1 up), and its translation moved by half a voxel: with both, the
+    # profiles agree with the tent to 1.2e-3 of transmittance.
     import pyopenvdb as vdb
     g = vdb.read(src, "density")
     lo, hi = g.evalActiveVoxelBoundingBox()
     a = np.zeros(tuple(hi[i] - lo[i] + 1 for i in range(3)), np.float32)
     g.copyToArray(a, ijk=lo)
-    b = np.repeat(np.repeat(np.repeat(a, k, 0), k, 1), k, 2)
+    b = np.repeat(np.repeat(np.repeat(a, k, 0), k, 1), k, 2) if k > 1 else a
+    b = np.pad(b, 1)  # a border of zeros: the trilinear field reaches half a voxel past the last
     v = g.transform.voxelSize()[0]
-    t = g.transform.indexToWorld((0, 0, 0))  # voxel (0, 0, 0)'s centre
+    t = g.transform.indexToWorld(tuple(lo))  # the centre of voxel lo
+    vf = v / k
+    # World centre of b[0, 0, 0] (octocloud's convention): lo's fine voxel 0, one border voxel out.
+    c0 = [t[i] - v / 2 + vf / 2 - vf for i in range(3)]
+    base = 1  # b[0, 0, 0] goes to index 1: every index of the grid is positive
     f = vdb.FloatGrid()
     f.name = "density"
-    # tolerance 0 stores constant 8^3 blocks as active tiles; an 8^3 cut makes every leaf node
-    # one, which Cycles 3.4 rendered empty. A negative tolerance stores every voxel (the zeros in
-    # the box too: no density, no effect).
-    f.copyFromArray(b, ijk=(lo[0] * k, lo[1] * k, lo[2] * k), tolerance=0 if k < 8 else -1)
-    xf = vdb.createLinearTransform(voxelSize=v / k)
-    xf.translate(tuple(t[i] - v / 2 + v / (2 * k) for i in range(3)))
+    # A negative tolerance stores every voxel (tolerance 0 stores constant 8^3 blocks as active
+    # tiles, which Cycles 3.4 rendered empty).
+    f.copyFromArray(b, ijk=(base, base, base), tolerance=-1)
+    xf = vdb.createLinearTransform(voxelSize=vf)
+    # Cycles puts index i at T + (i + 1/2) vf; b[j] belongs at c0 + j vf, index j + base.
+    xf.translate(tuple(c0[i] - (base + 0.5) * vf for i in range(3)))
     f.transform = xf
     f.gridClass = vdb.GridClass.FOG_VOLUME
     vdb.write(dst, grids=[f])
@@ -95,25 +112,30 @@ def main():
     ap.add_argument("--json", help="also write the figures here")
     ap.add_argument("--target", type=float, default=1e-4, help="relMSE for the time-to estimate")
     ap.add_argument("--upsample", type=int, default=4,
-                    help="a volume for Cycles: each leaf cut into K^3 voxels (see upsample_vdb)")
+                    help="a volume for Cycles: each leaf cut into K^3 voxels (see cycles_grid)")
     ap.add_argument("--volume-step-rate", type=float, default=0.25,
                     help="Cycles' volume step rate for a volume (in voxels of the upsampled grid)")
     ap.add_argument("--sigma-t", type=float, help="override the scene's sigma_t (both renderers)")
     ap.add_argument("--model", help="override the scene's model (both renderers)")
+    ap.add_argument("--interpolation", choices=("box", "linear"),
+                    help="override the scene's (a volume): linear gives Cycles the grid's own "
+                         "voxels, which it interpolates trilinearly as octocloud then does")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     with open(a.scene) as f:
         scene = json.load(f)
-    if a.sigma_t is not None or a.model:
+    if a.sigma_t is not None or a.model or a.interpolation:
         # A copy of the scene with the overrides, in the work folder.
         if a.sigma_t is not None:
             scene["cloud"]["sigma_t"] = a.sigma_t
+        if a.interpolation:
+            scene["interpolation"] = a.interpolation
         model_path = a.model or os.path.join(os.path.dirname(os.path.abspath(a.scene)),
                                              scene["model"])
         scene["model"] = os.path.abspath(model_path)
-        tag = "%s-%s-st%g" % (os.path.splitext(os.path.basename(a.scene))[0],
-                              os.path.splitext(os.path.basename(scene["model"]))[0],
-                              scene["cloud"]["sigma_t"])
+        tag = "%s-%s-st%g-%s" % (os.path.splitext(os.path.basename(a.scene))[0],
+                                 os.path.splitext(os.path.basename(scene["model"]))[0],
+                                 scene["cloud"]["sigma_t"], scene.get("interpolation", "box"))
         alt = os.path.join(a.work, tag + ".json")  # the model as an absolute path
         with open(alt, "w") as f:
             json.dump(scene, f)
@@ -139,7 +161,9 @@ def main():
 
     # A volume model, or a mesh with coverage density: the cloud is heterogeneous, so Cycles gets
     # the octree's own leaves and densities as a grid (export-leaves --out .vdb, in octocloud's
-    # world frame), upsampled.
+    # world frame), upsampled for box interpolation. With linear interpolation the leaves are the
+    # grid's voxels at their own values (export-leaves builds box leaves), which Cycles
+    # interpolates trilinearly as octocloud does: no upsampling.
     volume = None
     if model and (model.endswith(".vdb") or model.endswith(".nvdb") or
                   scene.get("cloud", {}).get("density") == "coverage"):
@@ -152,8 +176,10 @@ def main():
         if scene.get("cloud", {}).get("density") == "coverage":
             cmd += ["--density", "coverage"]
         run(cmd, os.path.join(a.work, name + "-export-vdb.log"))
-        volume = os.path.join(a.work, name + "-leaves-x%d.vdb" % a.upsample)
-        upsample_vdb(leaves, volume, a.upsample)
+        if scene.get("interpolation", "box") == "linear":
+            a.upsample = 1
+        volume = os.path.join(a.work, name + "-cycles-x%d.vdb" % a.upsample)
+        cycles_grid(leaves, volume, a.upsample)
 
     rows = []
     for n in (int(v) for v in a.spp.split(",")):
@@ -197,7 +223,8 @@ def main():
         for k, e in (("oc", noise_o), ("cycles", noise_c)):
             row[k + "_seconds_to_target"] = row[k + "_seconds"] * e / a.target
         if volume:
-            row["cycles_volume"] = {"upsample": a.upsample, "volume_step_rate": a.volume_step_rate}
+            row["cycles_volume"] = {"upsample": a.upsample, "volume_step_rate": a.volume_step_rate,
+                                    "interpolation": scene.get("interpolation", "box")}
         rows.append(row)
         print("%-8s %5d spp %dx%d  cross %.3e  noise oc %.3e cycles %.3e  excess %.2f  bias^2 %+.1e  "
               "mean ratio oc/cycles %s  seconds oc %.2f cycles %.2f  (to relMSE %.0e: oc %.3g s, "

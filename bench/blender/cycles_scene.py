@@ -39,7 +39,10 @@ DEFAULTS = {
     "cloud": {"model": "report", "alpha": 0.35, "albedo": [1.0, 1.0, 1.0], "g": 0.0,
               "density": "uniform", "max_volume_bounces": 64},
 }
-TOP_KEYS = {"model", "resolution", "fill", "camera", "size", "spp", "cloud", "ground", "light",
+# grid, density_cutoff, keep_units, interpolation: how octocloud builds a volume model; Cycles
+# gets the grid itself (--volume), interpolated trilinearly.
+TOP_KEYS = {"model", "resolution", "fill", "grid", "density_cutoff", "keep_units",
+            "interpolation", "camera", "size", "spp", "cloud", "ground", "light",
             "sky", "sphere", "max_bounces", "exposure", "comment"}
 CLOUD_KEYS = {"alpha", "albedo", "threshold", "estimator", "light_cache_samples",
               # the physical medium (render/scene.h): extinction per world unit,

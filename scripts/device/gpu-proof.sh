@@ -19,6 +19,8 @@
 #      of FIG8_REF_SPP, default 4096, spp: enough for the times, the relMSE column is the CPU's)
 #   r. the bundled cloud at 1920x1080 with the shadow rays' Russian roulette off and on (the
 #      roulette's own gain, same binary, same card)
+#   v. a volume model: the baked smoke (carry assets/smoke-0012.vdb) at 1920x1080, box and
+#      linear interpolation, alternating, twice each
 #   q. (instead of 1) the quick check: the GPU suite and one memcheck and racecheck render
 #   here:  scripts/device/stage.sh build
 #   there: scripts/device/gpu-proof.sh [BIN_DIR, default .device] [STEPS, default 1234]
@@ -158,6 +160,23 @@ case $steps in *9*)
   for f in "$logs"/*-1080p*.json; do
     python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(f\"{sys.argv[1].rsplit('/',1)[-1]}: {d['samples_per_second']/1e6:.2f} M samples/s, {d['render_seconds']:.3f} s for {d['spp']} spp\")" "$f"
   done | tee "$logs/throughput.txt"
+  ;;
+esac
+case $steps in *v*)
+  if [ -f assets/smoke-0012.vdb ]; then
+    for round in 1 2; do
+      for interp in box linear; do
+        run_step "smoke-$interp-$round" 120 "$bin/octocloud" render --backend cuda \
+          --scene assets/scenes/smoke.json --interpolation "$interp" --size 1920x1080 --spp 64 \
+          --out "$logs/smoke-$interp-$round.png" --stats "$logs/smoke-$interp-$round.json"
+      done
+    done
+    for f in "$logs"/smoke-*.json; do
+      python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(f\"{sys.argv[1].rsplit('/',1)[-1]}: {d['samples_per_second']/1e6:.2f} M samples/s, {d['render_seconds']:.3f} s for {d['spp']} spp\")" "$f"
+    done | tee "$logs/smoke-throughput.txt"
+  else
+    summary+=("SKIP  smoke (no assets/smoke-0012.vdb: scripts/make-smoke-vdb.sh)")
+  fi
   ;;
 esac
 # What comes back: the device tool returns a handful of files of limited size, so every text log

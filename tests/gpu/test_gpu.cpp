@@ -366,12 +366,14 @@ TEST(GpuRender, VolumeModelAgreesWithCpu) {
   const std::string smoke = test::asset("smoke-0012.vdb");
   if (std::filesystem::exists(smoke)) models.emplace_back("smoke", load_mesh(smoke));
   for (const auto& [name, mesh] : models)
-    for (double coarser : {1.0, 2.5}) {
+    for (double coarser : {1.0, 2.5, -1.0, -2.5}) {  // negative: linear interpolation
       BuildOptions o;
-      o.resolution_from_grid = coarser == 1.0;
-      o.resolution = grid_frame(mesh, 0.0, false).voxel_world * coarser;
+      o.resolution_from_grid = std::fabs(coarser) == 1.0;
+      o.resolution = grid_frame(mesh, 0.0, false).voxel_world * std::fabs(coarser);
+      o.interpolation = coarser < 0.0 ? Interpolation::Linear : Interpolation::Box;
       const Octree tree = build_octree(mesh, o);
       ASSERT_FALSE(tree.density.empty());
+      ASSERT_EQ(tree.density_corners.empty(), coarser > 0.0);
       for (CloudModel model : {CloudModel::Physical, CloudModel::OpacityPerLeaf}) {
         RenderJob job = model == CloudModel::Physical
                             ? physical_job(Aov::Beauty, Density::Uniform)
@@ -396,9 +398,10 @@ TEST(GpuRender, VolumeModelAgreesWithCpu) {
         EXPECT_GT(noise, 0.0);
         EXPECT_LT(diff, noise * 0.01) << name << " model " << int(model) << " x" << coarser;
         std::printf(
-            "[ info     ] volume %s x%.1f, %s: %u leaves, CPU-GPU relMSE %.3g, noise %.3g\n",
-            name.c_str(), coarser, model == CloudModel::Physical ? "physical" : "report",
-            tree.header.leaf_count, diff, noise);
+            "[ info     ] volume %s x%.1f %s, %s: %u leaves, CPU-GPU relMSE %.3g, noise %.3g\n",
+            name.c_str(), std::fabs(coarser), coarser < 0.0 ? "linear" : "box",
+            model == CloudModel::Physical ? "physical" : "report", tree.header.leaf_count, diff,
+            noise);
       }
     }
 }

@@ -393,9 +393,8 @@ TEST(OctreeBuilderThread, VolumeModelsBuildAtTheirVoxelSize) {
   ASSERT_TRUE(res.error.empty()) << res.error;
   ASSERT_TRUE(res.tree && res.mesh && res.mesh->grid);
   const double voxel = res.tree->header.resolution;
-  // The leaves' box (wider than the mesh's by up to a leaf) is scaled to largest side 1.
-  EXPECT_LE(voxel, 0.04);
-  EXPECT_GT(voxel, 0.03);
+  // octocloud's export marks its frame: the grid keeps the exported leaf edge.
+  EXPECT_EQ(voxel, 0.04);
   EXPECT_EQ(res.finest_shell, voxel);
   EXPECT_EQ(res.finest_solid, voxel);
   EXPECT_EQ(res.tree->density.size(), res.tree->header.leaf_count);
@@ -410,6 +409,29 @@ TEST(OctreeBuilderThread, VolumeModelsBuildAtTheirVoxelSize) {
   b.start(again);
   res = wait_for(b);
   EXPECT_NE(res.error.find("finer than the grid's voxel size"), std::string::npos) << res.error;
+  // The volume choices of the command line or scene reach every build: linear interpolation
+  // (the cells between voxel centres, 8 corner densities a leaf) ...
+  again.resolution = voxel;
+  again.volume.interpolation = Interpolation::Linear;
+  b.start(again);
+  res = wait_for(b);
+  ASSERT_TRUE(res.error.empty()) << res.error;
+  EXPECT_EQ(res.tree->density_corners.size(), size_t(res.tree->header.leaf_count) * 8);
+  EXPECT_GT(res.tree->header.leaf_count, res.mesh->grid->voxels.size());
+  // ... a cutoff that leaves no voxel, and a grid the file has not (the message lists its grids).
+  again.volume = VolumeChoices{};
+  again.volume.density_cutoff = 2.0;
+  b.start(again);
+  res = wait_for(b);
+  EXPECT_NE(res.error.find("above the cutoff"), std::string::npos) << res.error;
+  BuildRequest other;
+  other.model_path = nvdb;
+  other.resolution_from_grid = true;
+  other.volume.grid_name = "temperature";
+  b.start(other);
+  res = wait_for(b);
+  EXPECT_NE(res.error.find("density"), std::string::npos) << res.error;
+  EXPECT_NE(res.error.find("temperature"), std::string::npos) << res.error;
   std::filesystem::remove_all(dir);
 }
 

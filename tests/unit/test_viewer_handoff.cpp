@@ -70,6 +70,24 @@ TEST(ViewerHandoff, SavedSceneReadsBackToTheShownJob) {
   EXPECT_NE(cmd.find(" render --scene '" + path + "' --spp 48 --out '"), std::string::npos) << cmd;
 }
 
+// A volume's build choices (the grid, the cutoff, the units, the interpolation) go into the saved
+// scene and read back: the CLI builds the viewer's octree.
+TEST(ViewerHandoff, SavedVolumeSceneKeepsTheBuildChoices) {
+  const TemporaryFolder scratch("oc-handoff-volume");
+  ShownView v = odd_view();
+  v.model = "/volumes/smoke.vdb";
+  v.volume = VolumeChoices{"smoke", 0.125, true, Interpolation::Linear};
+  const RenderJob a = shown_job(v);
+  const std::string path = save_scene_file(scratch.path(), a, std::time_t(1700000000));
+  RenderJob b;
+  load_scene_file(path, b);
+  EXPECT_EQ(b.build.grid_name, "smoke");
+  EXPECT_EQ(b.build.density_cutoff, 0.125);
+  EXPECT_TRUE(b.build.keep_units);
+  EXPECT_EQ(b.build.interpolation, Interpolation::Linear);
+  EXPECT_EQ(b.build.resolution, 0.0123);
+}
+
 TEST(ViewerHandoff, ShadowRayViewsLeaveTheEstimatorChoice) {
   ShownView v = odd_view();
   v.scene.estimator = LightEstimator::ShadowRays;
