@@ -112,6 +112,7 @@ struct RoundTrip {
   Fill fill;
   double res;
   bool coverage;
+  const char* model = "bunny.obj";  // under assets/ (the dragon's: scripts/fetch-assets.sh)
 };
 
 class VolumeRoundTrip : public ::testing::TestWithParam<RoundTrip> {};
@@ -121,8 +122,14 @@ TEST_P(VolumeRoundTrip, MeshToFileToOctreeIsTheSameOctree) {
 #if !defined(OC_HAVE_OPENVDB)
   if (std::string(t.ext) == ".vdb") GTEST_SKIP() << "built without OpenVDB";
 #endif
+  const std::string model = std::string(OC_SOURCE_DIR) + "/assets/" + t.model;
+  if (!fs::exists(model)) GTEST_SKIP() << t.model << " not fetched (scripts/fetch-assets.sh)";
   VolumeDir dir;
-  const Octree tree = bunny_tree(t.res, t.fill, t.coverage);
+  BuildOptions o;
+  o.resolution = t.res;
+  o.fill = t.fill;
+  o.coverage = t.coverage;
+  const Octree tree = build_octree(load_mesh(model), o);
   const std::vector<float> values =
       export_values(tree, t.coverage ? ExportDensity::Coverage : ExportDensity::One);
   const std::string path = dir.path(std::string("leaves") + t.ext);
@@ -160,13 +167,18 @@ TEST_P(VolumeRoundTrip, MeshToFileToOctreeIsTheSameOctree) {
   expect_same_octree(tree, build_octree(volume, back));
 }
 
-INSTANTIATE_TEST_SUITE_P(BunnyAndSliver, VolumeRoundTrip,
-                         ::testing::Values(RoundTrip{".nvdb", Fill::Shell, 0.02, false},
-                                           RoundTrip{".nvdb", Fill::Solid, 0.013, false},
-                                           RoundTrip{".nvdb", Fill::Solid, 0.03, true},
-                                           RoundTrip{".vdb", Fill::Shell, 0.02, false},
-                                           RoundTrip{".vdb", Fill::Solid, 0.011, false},
-                                           RoundTrip{".vdb", Fill::Solid, 0.025, true}));
+INSTANTIATE_TEST_SUITE_P(
+    BunnyAndDragons, VolumeRoundTrip,
+    ::testing::Values(RoundTrip{".nvdb", Fill::Shell, 0.02, false},
+                      RoundTrip{".nvdb", Fill::Solid, 0.013, false},
+                      RoundTrip{".nvdb", Fill::Solid, 0.03, true},
+                      RoundTrip{".vdb", Fill::Shell, 0.02, false},
+                      RoundTrip{".vdb", Fill::Solid, 0.011, false},
+                      RoundTrip{".vdb", Fill::Solid, 0.025, true},
+                      RoundTrip{".nvdb", Fill::Shell, 0.01, false, "dragon_vrip_res4.ply.gz"},
+                      RoundTrip{".vdb", Fill::Solid, 0.004, true, "dragon_vrip_res4.ply.gz"},
+                      RoundTrip{".nvdb", Fill::Solid, 0.005, true, "dragon_vrip_res3.ply.gz"},
+                      RoundTrip{".vdb", Fill::Shell, 0.01, false, "dragon_vrip_res3.ply.gz"}));
 
 // A grid without octocloud's frame marker (any other program's) is normalised as a mesh is,
 // unless --keep-units: the same leaves, placed so that the largest side of their box is 1
