@@ -190,6 +190,7 @@ void cloud_section(ViewSettings& s) {
 void light_section(ViewSettings& s) {
   if (!ImGui::CollapsingHeader("Light")) return;
   row_drag3("position", field_row(kSceneFields, "light.position"), s.scene.light_position, 0.01f);
+  ImGui::TextDisabled("or Ctrl + drag on the image");
   // The intensity as a colour and one strength number (app/viewer_core/light_colour.h).
   const Field<Scene>& f = field_row(kSceneFields, "light.intensity");
   LightColour lc = split_light(s.scene.light_intensity);
@@ -446,6 +447,7 @@ void draw_help_overlay(bool& open) {
     static const char* const rows[][2] = {
         {"left drag", "orbit around the target"},
         {"right / middle drag, shift + left", "pan"},
+        {"ctrl + left drag", "move the light around the target (Ctrl shows where it is)"},
         {"wheel", "dolly"},
         {"F", "frame the model in the image"},
         {"R", "reset the camera to the start view"},

@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -143,7 +144,12 @@ void resolution_field(ViewSettings& s, const PanelInfo& info, PanelActions& a) {
   // The slider: 3 significant digits, so that what it sets is a short decimal.
   float r = float(s.resolution);
   const float finest = float(info.finest_resolution);
-  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
+  // What is left after the label, so that "resolution" is never cut at any panel width.
+  const ImGuiStyle& style = ImGui::GetStyle();
+  ImGui::SetNextItemWidth(std::max(ImGui::GetFontSize() * 2.0f,
+                                   ImGui::GetContentRegionAvail().x -
+                                       ImGui::CalcTextSize("resolution").x -
+                                       style.ItemInnerSpacing.x - style.ScrollbarSize * 0.5f));
   if (ImGui::SliderFloat("resolution", &r, finest < 1.0f ? finest : 0.999f, 1.0f, "",
                          ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp |
                              ImGuiSliderFlags_NoRoundToFormat)) {

@@ -160,9 +160,9 @@ void ViewerApp::frame() {
   const PanelFrame panel_frame{layout_, fb_scale_, unit_, fw};
   const PanelActions actions = draw_panel(settings_, info, panel_frame);
   draw_status_bar(settings_, info, panel_frame);
+  draw_light_handle(input.ctrl_held || input.light_dx != 0.0 || input.light_dy != 0.0);
   if (!settings_.layout.ui_hidden) draw_help_overlay(settings_.show_help);
-  handoff_.draw_toasts(layout_.panel, !settings_.layout.collapsed && !settings_.layout.ui_hidden,
-                       fb_scale_);
+  handoff_.draw_toasts(layout_.image, fb_scale_);
   const bool ui_dragging = ImGui::IsAnyItemActive();
   imgui_.end_frame();
 

@@ -43,6 +43,9 @@ class ViewerApp {
   void update_layout(int fb_width, int fb_height);
   // viewer_input.cpp
   void handle_input(const ViewportInput& in, bool& continuous);
+  // The light's handle over the image (where the light is, for a ctrl + left drag); between
+  // NewFrame and Render.
+  void draw_light_handle(bool show) const;
   void handle_key(const KeyEvent& key);
   void handle_actions(const PanelActions& a);
   // The octree for settings_'s resolution and fill: built, or asked first when expensive.

@@ -242,28 +242,22 @@ void ViewerHandoff::fill(FileInfo& f) const {
   f.last_command = last_command_;
 }
 
-void ViewerHandoff::draw_toasts(const PixelRect& panel, bool panel_open, double fb_scale) {
+void ViewerHandoff::draw_toasts(const PixelRect& image, double fb_scale) {
   const auto& shown = toasts_.shown();
   if (shown.empty()) return;
-  const bool any_error_shown =
-      std::any_of(shown.begin(), shown.end(), [](const Toasts::Toast& t) { return t.error; });
+  // Over the image's foot, inside it: never over a control of the panel or the status strip.
   const ImGuiViewport* vp = ImGui::GetMainViewport();
   const float pad = ImGui::GetFontSize() * 0.5f;
   const float s = float(fb_scale > 0.0 ? fb_scale : 1.0);
-  float wrap = std::max(ImGui::GetFontSize() * 10.0f, vp->WorkSize.x * 0.55f);
-  if (!any_error_shown && panel_open && !panel.empty()) {
-    // The foot of the panel, inside it.
-    const float w = std::max(1.0f, float(panel.w) / s - 2.0f * pad);
-    ImGui::SetNextWindowPos(ImVec2(float(panel.x) / s + pad, float(panel.y + panel.h) / s - pad),
-                            ImGuiCond_Always, ImVec2(0.0f, 1.0f));
-    ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(w, float(panel.h) / s));
-    wrap = std::max(1.0f, w - 2.0f * pad);
-  } else {
-    ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - pad, vp->WorkPos.y + pad),
-                            ImGuiCond_Always, ImVec2(1.0f, 0.0f));
-    ImGui::SetNextWindowSizeConstraints(
-        ImVec2(0, 0), ImVec2(std::max(1.0f, vp->WorkSize.x * 0.6f), vp->WorkSize.y));
-  }
+  const bool have_image = !image.empty();
+  const float x = have_image ? float(image.x) / s : vp->WorkPos.x;
+  const float bottom = have_image ? float(image.y + image.h) / s : vp->WorkPos.y + vp->WorkSize.y;
+  const float width = have_image ? float(image.w) / s : vp->WorkSize.x;
+  const float height = have_image ? float(image.h) / s : vp->WorkSize.y;
+  const float w = std::max(1.0f, width - 2.0f * pad);
+  ImGui::SetNextWindowPos(ImVec2(x + pad, bottom - pad), ImGuiCond_Always, ImVec2(0.0f, 1.0f));
+  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(w, std::max(1.0f, height - 2.0f * pad)));
+  const float wrap = std::max(1.0f, w - 2.0f * pad);
   ImGui::SetNextWindowBgAlpha(0.85f);
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav |

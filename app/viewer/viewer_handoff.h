@@ -42,11 +42,11 @@ class ViewerHandoff {
   void after_screenshot(const std::string& png_path);
   void fill(FileInfo& f) const;
   Toasts& toasts() { return toasts_; }
-  // The toasts. Errors over the image (top right), where they are seen; the other messages
-  // (what a save wrote) at the foot of the docked panel, so that they cover nothing of the image,
-  // or over the image where the panel is collapsed or hidden. `panel` in framebuffer pixels
-  // (top-left origin), fb_scale framebuffer pixels per ImGui unit. Between NewFrame and Render.
-  void draw_toasts(const PixelRect& panel, bool panel_open, double fb_scale);
+  // The toasts, errors and messages alike, over the foot of the image (bottom left, as wide as
+  // the image): never over a control of the panel or over the status strip. `image` in
+  // framebuffer pixels (top-left origin; empty: the whole window), fb_scale framebuffer pixels
+  // per ImGui unit. Between NewFrame and Render.
+  void draw_toasts(const PixelRect& image, double fb_scale);
 
   // The named actions (keys and panel buttons).
   std::string save_scene(int fb_width, int fb_height);  // returns the path ("" on failure)

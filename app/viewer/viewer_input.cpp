@@ -1,7 +1,10 @@
 // Keys, mouse and panel actions -> ViewSettings and requests.
 #define GLFW_INCLUDE_NONE  // GL comes from glad
 #include <GLFW/glfw3.h>
+#include <imgui.h>
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <optional>
 
@@ -22,6 +25,14 @@ void ViewerApp::handle_input(const ViewportInput& in, bool& continuous) {
     settings_.camera = orbit(settings_.camera, -in.orbit_dx * rate, in.orbit_dy * rate);
     continuous = true;
   }
+  if (in.light_dx != 0.0 || in.light_dy != 0.0) {
+    // Ctrl + left drag: the light follows the mouse around the target (the orbit's rate).
+    const double rate = orbit_radians_per_unit(double(layout_.image.w) / fb_scale_);
+    settings_.scene.light_position =
+        orbit_light(render_.shown_camera(settings_.camera), settings_.scene.light_position,
+                    in.light_dx * rate, -in.light_dy * rate);
+    continuous = true;
+  }
   if (in.pan_dx != 0.0 || in.pan_dy != 0.0) {
     // window units -> framebuffer pixels of the image
     settings_.camera =
@@ -33,6 +44,50 @@ void ViewerApp::handle_input(const ViewportInput& in, bool& continuous) {
     continuous = true;
   }
   if (!in.dropped.empty()) model_.load(in.dropped.back(), settings_);  // the last of several files
+}
+
+void ViewerApp::draw_light_handle(bool show) const {
+  if (!show || layout_.image.empty()) return;
+  const PixelRect& im = layout_.image;
+  const Camera view = render_.shown_camera(settings_.camera);
+  const double w = double(im.w), h = double(im.h);
+  double x = 0.0, y = 0.0;
+  bool inside = project_to_image(view, settings_.scene.light_position, w, h, x, y);
+  if (!inside) {  // behind the camera: the direction of its mirror image, on the border
+    const Vec3 mirrored = view.eye * 2.0f - settings_.scene.light_position;
+    if (!project_to_image(view, mirrored, w, h, x, y)) return;
+    x = w - x;
+    y = h - y;
+  }
+  const float s = float(fb_scale_ > 0.0 ? fb_scale_ : 1.0);
+  const float r = ImGui::GetFontSize() * 0.6f;
+  const double margin = 2.6 * double(r) * double(s);
+  inside = inside && x >= margin && x <= w - margin && y >= margin && y <= h - margin;
+  if (!inside) {  // off the image: on its border, towards the light
+    const double cx = 0.5 * w, cy = 0.5 * h, dx = x - cx, dy = y - cy;
+    const double k = std::min(std::fabs(dx) > 0.0 ? (cx - margin) / std::fabs(dx) : 1e30,
+                              std::fabs(dy) > 0.0 ? (cy - margin) / std::fabs(dy) : 1e30);
+    x = cx + dx * std::min(k, 1.0);
+    y = cy + dy * std::min(k, 1.0);
+  }
+  const ImVec2 c(float(double(im.x) + x) / s, float(double(im.y) + y) / s);
+  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  dl->PushClipRect(ImVec2(float(im.x) / s, float(im.y) / s),
+                   ImVec2(float(im.x + im.w) / s, float(im.y + im.h) / s), true);
+  if (inside) dl->AddCircleFilled(c, r, IM_COL32(255, 220, 90, 220));
+  dl->AddCircle(c, r * 1.6f, IM_COL32(255, 220, 90, 255), 0, 2.0f);
+  const char* label = inside ? "light: ctrl + drag moves it" : "light (off the image): ctrl + drag";
+  const ImVec2 size = ImGui::CalcTextSize(label);
+  // The label beside the handle, kept inside the image.
+  float lx = c.x + r * 2.0f, ly = c.y - 0.5f * size.y;
+  lx = std::min(lx, float(im.x + im.w) / s - size.x - r);
+  lx = std::max(lx, float(im.x) / s + r);
+  if (lx < c.x + r * 2.0f) ly = c.y + r * 2.0f;  // no room to its right: below it
+  ly = std::min(std::max(ly, float(im.y) / s + r * 2.2f), float(im.y + im.h) / s - size.y - r);
+  dl->AddRectFilled(ImVec2(lx - 3.0f, ly - 1.0f), ImVec2(lx + size.x + 3.0f, ly + size.y + 1.0f),
+                    IM_COL32(0, 0, 0, 160));
+  dl->AddText(ImVec2(lx, ly), IM_COL32(255, 240, 180, 255), label);
+  dl->PopClipRect();
 }
 
 void ViewerApp::handle_key(const KeyEvent& k) {

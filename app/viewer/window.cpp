@@ -132,6 +132,8 @@ void Window::resize_framebuffer(int width, int height) {
 ViewportInput Window::take_input() {
   ViewportInput out = std::move(input_);
   input_ = ViewportInput{};
+  out.ctrl_held = glfwGetKey(handle(), GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS ||
+                  glfwGetKey(handle(), GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
   out.keys = keys_.take();
   return out;
 }
@@ -148,7 +150,9 @@ void Window::on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
     // mouse even when it crosses the panel.
     if (imgui_ready() && ImGui::GetIO().WantCaptureMouse) return;
     me->drag_button_ = button;
-    me->drag_pans_ = button != GLFW_MOUSE_BUTTON_LEFT || (mods & GLFW_MOD_SHIFT);
+    me->drag_light_ = button == GLFW_MOUSE_BUTTON_LEFT && (mods & GLFW_MOD_CONTROL);
+    me->drag_pans_ =
+        !me->drag_light_ && (button != GLFW_MOUSE_BUTTON_LEFT || (mods & GLFW_MOD_SHIFT));
     glfwGetCursorPos(w, &me->last_x_, &me->last_y_);
   } else if (action == GLFW_RELEASE && button == me->drag_button_) {
     me->drag_button_ = -1;
@@ -159,7 +163,10 @@ void Window::on_cursor_pos(GLFWwindow* w, double x, double y) {
   Window* me = self(w);
   if (me->drag_button_ >= 0) {
     const double dx = x - me->last_x_, dy = y - me->last_y_;
-    if (me->drag_pans_) {
+    if (me->drag_light_) {
+      me->input_.light_dx += dx;
+      me->input_.light_dy += dy;
+    } else if (me->drag_pans_) {
       me->input_.pan_dx += dx;
       me->input_.pan_dy += dy;
     } else {

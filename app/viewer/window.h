@@ -20,6 +20,8 @@ namespace oc {
 struct ViewportInput {
   double orbit_dx = 0, orbit_dy = 0;  // left drag, window units
   double pan_dx = 0, pan_dy = 0;      // right or middle drag (or shift + left), window units
+  double light_dx = 0, light_dy = 0;  // ctrl + left drag (moves the light), window units
+  bool ctrl_held = false;             // Ctrl is down now (the light's handle shows)
   double wheel = 0;                   // wheel steps, positive = away from the user
   std::vector<KeyEvent> keys;         // presses since the last take (not typed into a text field)
   std::vector<std::string> dropped;   // files dropped on the window
@@ -73,6 +75,7 @@ class Window {
   bool read_keys_set_ = false;
   int drag_button_ = -1;  // GLFW button that started a viewport drag, -1 when none
   bool drag_pans_ = false;
+  bool drag_light_ = false;  // a ctrl + left drag: it moves the light
   double last_x_ = 0, last_y_ = 0;
 };
 

@@ -151,4 +151,43 @@ inline Camera back_off_to_fit(const Camera& c, const Vec3d& lo, const Vec3d& hi,
   return out;
 }
 
+// The light moved by a ctrl + left drag: about the line through the view's target parallel to its
+// up, `right` radians towards the image's right (the sign follows which side of the target the
+// light is on, so the light follows the mouse) and `up` radians of elevation towards up (the
+// polar angle kept inside [kMinPolar, pi - kMinPolar]). Its distance to the target is kept. A
+// light at the target, or a move of zero, returns the light unchanged.
+inline Vec3 orbit_light(const Camera& view, const Vec3& light, double right, double up) {
+  if (right == 0.0 && up == 0.0) return light;
+  const Vec3d target(view.target), u = normalize(Vec3d(view.up));
+  const Vec3d offset = Vec3d(light) - target;
+  const double r = length(offset);
+  if (!(r > kMinDistance)) return light;
+  const CameraBasis b = camera_basis(view);
+  const double along = dot(offset, u);
+  const Vec3d horizontal = offset - u * along;
+  const double across = length(horizontal);
+  // Straight above or below the target: the horizontal direction towards the viewer.
+  const Vec3d h = across > 1e-9 * r ? horizontal / across : normalize(cross(b.right, u));
+  const double sign = dot(cross(u, h), b.right) < 0.0 ? -1.0 : 1.0;
+  const double yaw = sign * right;
+  const double polar = std::clamp(std::atan2(across, along) - up, kMinPolar, M_PI - kMinPolar);
+  const Vec3d h2 = h * std::cos(yaw) + cross(u, h) * std::sin(yaw);
+  return Vec3(target + (h2 * std::sin(polar) + u * std::cos(polar)) * r);
+}
+
+// Where world point p appears in an image of image_w x image_h pixels seen by camera c (pixel
+// units, origin top left, y down; the path tracer's pinhole: vertical field of view, square
+// pixels). False when p is not in front of the camera.
+inline bool project_to_image(const Camera& c, const Vec3& p, double image_w, double image_h,
+                             double& x, double& y) {
+  const CameraBasis b = camera_basis(c);
+  const Vec3d d = Vec3d(p) - Vec3d(c.eye);
+  const double z = dot(d, b.forward);
+  if (!(z > 1e-9 * b.distance)) return false;
+  const double k = 0.5 * image_h / (z * std::tan(double(c.fov_y_deg) * M_PI / 360.0));
+  x = 0.5 * image_w + dot(d, b.right) * k;
+  y = 0.5 * image_h - dot(d, b.up) * k;
+  return true;
+}
+
 }  // namespace oc

@@ -50,9 +50,11 @@ cat err.txt
 grep -q "/nonexistent/model.obj" err.txt || fail "bad model: stderr does not name the file"
 "$bin" view "${common[@]}" --frames 3 --screenshot "$work/good.png" --screenshot-panel > /dev/null 2>&1 ||
   fail "good model with the panel"
-# Right of the panel (which ends before 62% of the width at this size), top: the toast.
-check $png redtext bad.png 0.62 0.0 1.0 0.35 30
-check $png redtext good.png 0.62 0.0 1.0 0.35 0 5
+# Right of the panel (which ends before 40% of the width at this size), at the image's foot: the
+# toast; none over the status strip at the image's top.
+check $png redtext bad.png 0.40 0.6 1.0 1.0 30
+check $png redtext bad.png 0.40 0.0 1.0 0.06 0 0
+check $png redtext good.png 0.40 0.0 1.0 1.0 0 5
 
 # ---- interactive ----------------------------------------------------------------------------
 shots="$work/new/shots"  # missing: created at start
@@ -142,6 +144,41 @@ else
     fail "render --scene does not reproduce the viewer's image (relmse $same, noise $noise)"
   lt 1e-3 "$noise" || fail "another seed gives the same image: the comparison cannot fail"
 fi
+# Ctrl + left drag: the light follows the mouse around the target, its distance to the target
+# kept; the image changes and the next saved scene has the new position.
+xdotool keydown ctrl
+xdotool mousemove --window "$wid" 380 200 mousedown 1
+for i in $(seq 1 10); do xdotool mousemove --window "$wid" $((380 + 6 * i)) $((200 - 2 * i)); sleep 0.03; done
+xdotool mouseup 1
+xdotool keyup ctrl
+sleep 0.5
+shot lit
+check $png differ orbited.png lit.png 0.02
+xdotool key ctrl+s
+lit_scene=""
+for _ in $(seq 1 50); do
+  lit_scene=$(ls -t "$shots"/octocloud-*.json 2>/dev/null | head -1)
+  [ -n "$lit_scene" ] && [ "$lit_scene" != "$scene" ] && break
+  sleep 0.1
+done
+if [ -z "$scene" ] || [ -z "$lit_scene" ] || [ "$lit_scene" = "$scene" ]; then
+  fail "Ctrl+S after the light drag wrote no new scene file"
+else
+  $py - "$scene" "$lit_scene" <<'PY' || fail "the light drag: $(cat "$lit_scene")"
+import json, math, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+la, lb, t = a["light"]["position"], b["light"]["position"], b["camera"]["target"]
+ra, rb = math.dist(la, t), math.dist(lb, t)
+print(f"light {la} -> {lb}; distance to the target {ra:.6f} -> {rb:.6f}")
+sys.exit(0 if math.dist(la, lb) > 0.1 and abs(ra - rb) < 1e-4 * ra else 1)
+PY
+fi
+# Ctrl+Z takes the light's drag back (one undo step): the orbited image again.
+xdotool key ctrl+z
+sleep 0.5
+grep -q "octocloud: undo" out.txt || fail "Ctrl+Z after the light drag: no undo"
+shot unlit
+check $png same orbited.png unlit.png 0
 # Ctrl+C: the command on stdout (and the clipboard); it runs as printed.
 xdotool key ctrl+c
 cmd=""

@@ -216,3 +216,59 @@ TEST(OrbitCamera, HalfTheImageWidthIsNinetyDegrees) {
 
 }  // namespace
 }  // namespace oc
+
+namespace oc {
+namespace {
+
+Camera light_view() {
+  Camera c;
+  c.eye = Vec3(0.3f, 0.4f, 2.2f);
+  c.target = Vec3(0.0f, 0.05f, 0.0f);
+  c.up = Vec3(0.0f, 1.0f, 0.0f);
+  c.fov_y_deg = 40.0f;
+  return c;
+}
+
+// The pinhole's projection: the target at the centre, a point on the upper edge of the field of
+// view on the image's top row, one to the right on the right half.
+TEST(LightDrag, ProjectToImageIsThePinholes) {
+  const Camera c = light_view();
+  double x = 0, y = 0;
+  ASSERT_TRUE(project_to_image(c, c.target, 640, 480, x, y));
+  EXPECT_NEAR(x, 320.0, 1e-3);
+  EXPECT_NEAR(y, 240.0, 1e-3);
+  const CameraBasis b = camera_basis(c);
+  const double t = std::tan(20.0 * M_PI / 180.0);
+  const Vec3d top = Vec3d(c.eye) + (b.forward + b.up * t) * 2.0;
+  ASSERT_TRUE(project_to_image(c, Vec3(top), 640, 480, x, y));
+  EXPECT_NEAR(y, 0.0, 1e-3);
+  EXPECT_NEAR(x, 320.0, 1e-3);
+  ASSERT_TRUE(project_to_image(c, Vec3(Vec3d(c.target) + b.right * 0.2), 640, 480, x, y));
+  EXPECT_GT(x, 320.0);
+  // Behind the camera: not in the image.
+  EXPECT_FALSE(project_to_image(c, Vec3(Vec3d(c.eye) - b.forward), 640, 480, x, y));
+}
+
+// A drag to the right moves the light to the right in the image, whichever side of the target it
+// is on; a drag up raises it; its distance to the target is kept; no move changes nothing.
+TEST(LightDrag, TheLightFollowsTheMouse) {
+  const Camera c = light_view();
+  for (const Vec3 light : {Vec3(1.4f, 2.6f, 1.8f), Vec3(0.5f, 0.3f, -2.0f), Vec3(-1.0f, 0.2f, 0.9f),
+                           Vec3(0.0f, 3.0f, 0.0f) /* straight above the target */}) {
+    const double r0 = length(Vec3d(light) - Vec3d(c.target));
+    const Vec3 same = orbit_light(c, light, 0.0, 0.0);
+    EXPECT_EQ(std::memcmp(&same, &light, sizeof light), 0);
+    const Vec3 right = orbit_light(c, light, 0.05, 0.0);
+    EXPECT_NEAR(length(Vec3d(right) - Vec3d(c.target)), r0, 1e-5 * r0);
+    const CameraBasis b = camera_basis(c);
+    EXPECT_GT(dot(Vec3d(right) - Vec3d(light), b.right), 0.0) << light.x << " " << light.z;
+    const Vec3 up = orbit_light(c, light, 0.0, 0.05);
+    EXPECT_NEAR(length(Vec3d(up) - Vec3d(c.target)), r0, 1e-5 * r0);
+    if (light.x != 0.0f || light.z != 0.0f)  // straight above is the top already
+      EXPECT_GT(up.y, light.y);
+    EXPECT_TRUE(std::isfinite(up.x) && std::isfinite(up.y) && std::isfinite(up.z));
+  }
+}
+
+}  // namespace
+}  // namespace oc

@@ -169,16 +169,14 @@ TEST_P(VolumeRoundTrip, MeshToFileToOctreeIsTheSameOctree) {
 
 INSTANTIATE_TEST_SUITE_P(
     BunnyAndDragons, VolumeRoundTrip,
-    ::testing::Values(RoundTrip{".nvdb", Fill::Shell, 0.02, false},
-                      RoundTrip{".nvdb", Fill::Solid, 0.013, false},
-                      RoundTrip{".nvdb", Fill::Solid, 0.03, true},
-                      RoundTrip{".vdb", Fill::Shell, 0.02, false},
-                      RoundTrip{".vdb", Fill::Solid, 0.011, false},
-                      RoundTrip{".vdb", Fill::Solid, 0.025, true},
-                      RoundTrip{".nvdb", Fill::Shell, 0.01, false, "dragon_vrip_res4.ply.gz"},
-                      RoundTrip{".vdb", Fill::Solid, 0.004, true, "dragon_vrip_res4.ply.gz"},
-                      RoundTrip{".nvdb", Fill::Solid, 0.005, true, "dragon_vrip_res3.ply.gz"},
-                      RoundTrip{".vdb", Fill::Shell, 0.01, false, "dragon_vrip_res3.ply.gz"}));
+    ::testing::Values(
+        RoundTrip{".nvdb", Fill::Shell, 0.02, false}, RoundTrip{".nvdb", Fill::Solid, 0.013, false},
+        RoundTrip{".nvdb", Fill::Solid, 0.03, true}, RoundTrip{".vdb", Fill::Shell, 0.02, false},
+        RoundTrip{".vdb", Fill::Solid, 0.011, false}, RoundTrip{".vdb", Fill::Solid, 0.025, true},
+        RoundTrip{".nvdb", Fill::Shell, 0.01, false, "dragon_vrip_res4.ply.gz"},
+        RoundTrip{".vdb", Fill::Solid, 0.004, true, "dragon_vrip_res4.ply.gz"},
+        RoundTrip{".nvdb", Fill::Solid, 0.005, true, "dragon_vrip_res3.ply.gz"},
+        RoundTrip{".vdb", Fill::Shell, 0.01, false, "dragon_vrip_res3.ply.gz"}));
 
 // A grid without octocloud's frame marker (any other program's) is normalised as a mesh is,
 // unless --keep-units: the same leaves, placed so that the largest side of their box is 1
