@@ -205,6 +205,9 @@ void ViewerApp::poll_model() {
   // follow the model side.
   const ViewerModel::Change c = model_.poll(settings_, render_);
   if (c != ViewerModel::Change::None) handoff_.on_model_change(c);
+  // No model at all (the start model failed): the sky and the ground, not a dark rectangle.
+  if (c == ViewerModel::Change::Refused && !model_.has_octree() && !render_.has_octree())
+    render_.show_octree(empty_scene_octree());
   if (c == ViewerModel::Change::Octree || c == ViewerModel::Change::Model)
     wireframe_.upload(*model_.wire());
   if (c == ViewerModel::Change::Model)

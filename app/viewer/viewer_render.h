@@ -37,6 +37,7 @@ class ViewerRender final : public OctreeSink {
   ~ViewerRender() override;  // waits for a pass in flight
 
   void show_octree(std::shared_ptr<const Octree> tree) override;
+  bool has_octree() const { return has_octree_; }  // one was given (it may not be shown yet)
 
   // Once a frame: takes a finished pass, applies a new octree and changed inputs (only real
   // changes restart accumulation), tone-maps new samples and starts the next pass while samples

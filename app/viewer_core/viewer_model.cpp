@@ -109,6 +109,23 @@ ViewerModel::Change ViewerModel::poll(ViewSettings& settings, OctreeSink& sink) 
   return r->loaded_mesh ? Change::Model : Change::Octree;
 }
 
+std::shared_ptr<const Octree> empty_scene_octree() {
+  // A one-voxel volume built as any volume is, then made empty: density 0 keeps all the light in
+  // the report's model ((1 - alpha)^0) and has no extinction in the physical one.
+  auto grid = std::make_shared<DensityGrid>();
+  grid->name = "empty";
+  grid->voxels.push_back({0, 0, 0});
+  grid->values.push_back(1.0f);
+  Mesh m;
+  m.source = "no model";
+  m.grid = grid;
+  BuildOptions o;
+  o.resolution_from_grid = true;
+  auto tree = std::make_shared<Octree>(build_octree(m, o));
+  for (float& d : tree->density) d = 0.0f;
+  return tree;
+}
+
 bool ViewerModel::same_interpolation(const ViewSettings& settings) const {
   // A mesh's octree has no interpolation: any choice is the shown one.
   return !(mesh_ && mesh_->grid) || settings.volume.interpolation == tree_info_.interpolation;

@@ -38,6 +38,10 @@ struct BuildForecast {
   std::string question(double resolution, Fill fill) const;
 };
 
+// The octree the image shows while no model is (a bad or missing start model): one leaf of
+// density 0, so the sky, the ground and the light render and nothing of a cloud.
+std::shared_ptr<const Octree> empty_scene_octree();
+
 class ViewerModel {
  public:
   // start_model: the model to load first (load() it); max_octree_mb: the octree's budget;

@@ -54,6 +54,8 @@ grep -q "/nonexistent/model.obj" err.txt || fail "bad model: stderr does not nam
 # toast; none over the status strip at the image's top.
 check $png redtext bad.png 0.40 0.6 1.0 1.0 30
 check $png redtext bad.png 0.40 0.0 1.0 0.06 0 0
+# No model, yet the image shows the sky (and the ground), not the window's dark clear colour.
+check $png bright bad.png 0.45 0.12 0.95 0.25 120
 check $png redtext good.png 0.40 0.0 1.0 1.0 0 5
 
 # ---- interactive ----------------------------------------------------------------------------

@@ -185,6 +185,17 @@ def main():
             fail(f'fewer than {args[5]} error-red pixels there')
         if len(args) > 6 and n > int(args[6]):
             fail(f'more than {args[6]} error-red pixels there')
+    elif cmd == 'bright':
+        # bright IMAGE X0 Y0 X1 Y1 MIN: the box (fractions of width and height) has a mean
+        # luminance of at least MIN (0-255): the sky, say, not the window's dark clear colour.
+        w, h, px = read_png(args[0])
+        x0, y0, x1, y1 = (float(a) for a in args[1:5])
+        lum = [0.2126 * r + 0.7152 * g + 0.0722 * b
+               for row in px[int(y0 * h):int(y1 * h)] for (r, g, b) in row[int(x0 * w):int(x1 * w)]]
+        mean = sum(lum) / max(1, len(lum))
+        print(f'{args[0]}: mean luminance {mean:.1f} in x {x0}..{x1} y {y0}..{y1}')
+        if mean < float(args[5]):
+            fail(f'darker than {args[5]} there')
     elif cmd == 'dims':
         w, h, _ = read_png(args[0])
         print(w, h)
