@@ -6,6 +6,9 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "app/renderer_factory.h"
@@ -37,6 +40,7 @@ int max_texture_size() {
 
 ViewerRender::ViewerRender(const RenderJob& job, bool synchronous)
     : asked_backend_(job.backend), frame_(job.frame) {
+  if (const char* log = std::getenv("OC_VIEWER_LOG_PASSES")) log_passes_ = log[0] == '1';
   try {
     renderer_ = make_renderer(job.backend, &renderer_note_);
   } catch (const Error& e) {
@@ -293,6 +297,15 @@ void ViewerRender::finish_pass() {
   const double seconds = f.get();  // rethrows the pass's exception at the frame boundary
   // A stopped pass added nothing (the accumulation restarted): its time says nothing of the rate.
   if (!cancel_pass_.load()) scheduler_.record_pass(seconds, pass_pixels_, pass_spp_);
+  if (log_passes_) {
+    const double now =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    std::printf("octocloud: pass %s at %.3f: %u spp, %dx%d, %.1f ms, eye %.6f %.6f %.6f\n",
+                cancel_pass_.load() ? "stopped" : "shown", now, renderer_->samples_done(),
+                applied_.frame.width, applied_.frame.height, seconds * 1e3, pass_camera_.eye.x,
+                pass_camera_.eye.y, pass_camera_.eye.z);
+    std::fflush(stdout);
+  }
   cancel_pass_ = false;
   last_pass_ms_ = seconds * 1e3;
   samples_done_ = renderer_->samples_done();

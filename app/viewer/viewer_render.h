@@ -161,6 +161,9 @@ class ViewerRender final : public OctreeSink {
   uint64_t noise_frame_ = 0;      // the image size it looked at
   std::vector<float> noise_rgb_;  // host scratch
   double last_pass_ms_ = 0.0;
+  // OC_VIEWER_LOG_PASSES=1 (tests): each finished or stopped pass on stdout with the wall-clock
+  // time, so a test can measure how soon a change is shown.
+  bool log_passes_ = false;
   double accumulated_seconds_ = 0.0;  // pass time since the accumulation last restarted
   uint32_t accumulated_spp_ = 0;      // samples_done_ when it was last added to
   double light_cache_seconds_ = 0.0;

@@ -28,7 +28,9 @@ class FrameScheduler {
   // image fits the budget; 1 until a pass was measured.
   int motion_divisor(uint64_t full_pixels) const;
 
-  static constexpr int kMaxDivisor = 8;
+  // 32: a very fine octree whose full pass takes 10 s at 640x480 still moves at about 30 ms a
+  // preview (20 x 15 pixels at most coarse; it is replaced at full size once the motion stops).
+  static constexpr int kMaxDivisor = 32;
 
  private:
   double budget_s_;

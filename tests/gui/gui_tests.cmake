@@ -41,7 +41,7 @@ if(NOT OC_XVFB_RUN OR NOT OC_XDOTOOL OR NOT Python3_Interpreter_FOUND)
   set_tests_properties(gui.viewer.tools PROPERTIES WILL_FAIL TRUE)
   return()
 endif()
-foreach(part frames interactive layout taps fixmodel confirm undo wait turntable escape interrupt errors)
+foreach(part frames interactive layout taps fixmodel confirm undo wait turntable escape interrupt change errors)
   add_test(NAME gui.viewer.${part}
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/viewer_test.sh ${part} $<TARGET_FILE:octocloud>
                    ${Python3_EXECUTABLE})

@@ -103,6 +103,18 @@ TEST(FrameScheduler, CpuAddsOneSampleAndShrinksTheImageWhileMoving) {
   EXPECT_GT(coarser, 0.03);
 }
 
+// A very fine octree lit by shadow rays (a full pass of 10 s at 640x480 on the CPU): the moving
+// preview still fits the budget, at a divisor past the old cap of 8 (a 225 ms preview there).
+TEST(FrameScheduler, VerySlowPassesStillMoveWithinTheBudget) {
+  FrameScheduler s(0.03, 1);
+  const uint64_t px = 640 * 480;
+  s.record_pass(10.0, px, 1);
+  const int d = s.motion_divisor(px);
+  EXPECT_GT(d, 8);
+  EXPECT_LE(d, FrameScheduler::kMaxDivisor);
+  EXPECT_LE(s.seconds_per_sample() * reduced_size(640, d) * reduced_size(480, d), 0.03 * 1.1);
+}
+
 TEST(FrameScheduler, FastBackendAddsSeveralSamplesUpToTheTarget) {
   FrameScheduler s(0.025, 64);
   const uint64_t px = 1920 * 1080;

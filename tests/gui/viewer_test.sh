@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # GUI test of `octocloud view` under Xvfb (Mesa llvmpipe), CPU backend, bundled bunny, 480x360.
-#   viewer_test.sh frames|interactive|layout|taps|fixmodel|confirm|undo|wait|turntable|escape|interrupt|errors OCTOCLOUD [PYTHON]
+#   viewer_test.sh frames|interactive|layout|taps|fixmodel|confirm|undo|wait|turntable|escape|interrupt|change|errors OCTOCLOUD [PYTHON]
 # frames:      --frames N --screenshot: right size, shows the cloud (varied, unlike a view with the
 #              model out of sight), equal to `octocloud render` at the same settings; with the panel
 #              the window is the image plus the docked panel and status line, the image uncovered;
@@ -35,6 +35,9 @@
 # interrupt:   the physical cloud at 1280x720 on the CPU (passes of seconds): Esc during a pass
 #              quits within 0.6 s (the pass stops at its next chunk of pixels; 1.1 s before), and
 #              saves the view as a recovery scene (said on stderr) that renders.
+# change:      a very fine solid octree lit by shadow rays (passes of 10-30 s on two cores): an
+#              orbit during a pass is shown within 0.3 s (the pass stopped, a preview rendered;
+#              OC_VIEWER_LOG_PASSES times each shown pass).
 # errors:      no DISPLAY, unwritable screenshot, missing model, over-budget resolution: one clear
 #              message and exit status 1, never a crash.
 set -u
@@ -606,6 +609,56 @@ interrupt_inner() {
     fail "the recovery scene does not render"
 }
 
+# ---- change: an orbit during a pass of many seconds shows within 0.3 s ------------------------
+change_inner() {
+  # A very fine solid octree lit by shadow rays: one full-size pass takes 10-30 s on two cores.
+  OC_VIEWER_LOG_PASSES=1 "$bin" view --backend cpu --res 0.003 --fill solid --light-cache off \
+    --size 640x480 > out.txt 2> err.txt &
+  local pid=$!
+  local wid
+  viewer_window "$pid" || return
+  xdotool mousemove --window "$wid" 500 240
+  # The first pass shown (the octree built); the second, seconds long, is then running.
+  local i
+  for i in $(seq 1 1200); do grep -q "pass shown" out.txt && break; sleep 0.1; done
+  grep -q "pass shown" out.txt || { fail "no pass shown within 120 s"; kill "$pid"; return; }
+  sleep 1
+  local first
+  first=$(grep "pass shown" out.txt | head -1)
+  xdotool mousemove --window "$wid" 500 240 mousedown 1
+  for i in $(seq 1 5); do xdotool mousemove --window "$wid" $((500 + 12 * i)) 240; sleep 0.02; done
+  xdotool mouseup 1
+  local t_end shown=""
+  t_end=$($py -c "import time; print(f'{time.time():.3f}')")
+  for i in $(seq 1 100); do
+    # The first pass of the new view shown after the drag ended (its eye is not the start's).
+    shown=$($py - "$t_end" "${first##*eye }" out.txt <<'PY'
+import sys
+t_end, eye0 = float(sys.argv[1]), sys.argv[2].split()
+for line in open(sys.argv[3]):
+    if "pass shown at" not in line:
+        continue
+    t = float(line.split("pass shown at ")[1].split(":")[0])
+    if t >= t_end and line.split("eye ")[1].split() != eye0:
+        print(f"{t - t_end:.3f} {line.strip()}")
+        break
+PY
+)
+    [ -n "$shown" ] && break
+    sleep 0.05
+  done
+  grep "pass \(stopped\|shown\)" out.txt | head -8
+  if [ -z "$shown" ]; then
+    fail "the orbit during a long pass was not shown within 5 s"
+  else
+    echo "the orbit during a long pass showed after ${shown%% *} s: ${shown#* }"
+    $py -c "import sys; sys.exit(0 if ${shown%% *} < 0.3 else 1)" ||
+      fail "the orbit took ${shown%% *} s to show (over 0.3 s)"
+  fi
+  kill "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+}
+
 # ---- escape: Esc in an open combo box closes it and keeps the viewer; Esc again quits -------
 escape_inner() {
   # 640x480 with the docked panel at the default scale: the Cloud section's "lighting" combo
@@ -638,7 +691,7 @@ case $part in
     xvfb bash "$here/$(basename "$0")" interactive-inner "$bin" "$py"
     exit $? ;;
   interactive-inner) interactive_inner ;;
-  layout | taps | fixmodel | confirm | undo | wait | turntable | escape | interrupt)
+  layout | taps | fixmodel | confirm | undo | wait | turntable | escape | interrupt | change)
     xvfb bash "$here/$(basename "$0")" "$part-inner" "$bin" "$py"
     exit $? ;;
   layout-inner) layout_inner ;;
@@ -650,8 +703,9 @@ case $part in
   turntable-inner) turntable_inner ;;
   escape-inner) escape_inner ;;
   interrupt-inner) interrupt_inner ;;
+  change-inner) change_inner ;;
   errors) errors_part ;;
-  *) echo "usage: $0 frames|interactive|layout|taps|fixmodel|confirm|undo|wait|turntable|escape|interrupt|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
+  *) echo "usage: $0 frames|interactive|layout|taps|fixmodel|confirm|undo|wait|turntable|escape|interrupt|change|errors OCTOCLOUD [PYTHON]"; exit 2 ;;
 esac
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"
