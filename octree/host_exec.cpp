@@ -13,6 +13,14 @@ void HostExec::parallel_ranges(uint32_t n, const std::function<void(uint32_t, ui
                     [&](const tbb::blocked_range<uint32_t>& r) { f(r.begin(), r.end()); });
 }
 
+void HostExec::parallel_chunks(uint32_t n, uint32_t chunk,
+                               const std::function<void(uint32_t, uint32_t)>& f) {
+  tbb::parallel_for(
+      tbb::blocked_range<uint32_t>(0, n, chunk),
+      [&](const tbb::blocked_range<uint32_t>& r) { f(r.begin(), r.end()); },
+      tbb::simple_partitioner());
+}
+
 void HostExec::sort_keys(Buffer<uint64_t>& keys, uint32_t n, int) {
   tbb::parallel_sort(keys.get(), keys.get() + n);
 }

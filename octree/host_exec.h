@@ -56,10 +56,13 @@ class HostExec {
     });
   }
   // The same, but a chunk starts only while *cancel is false (an interruptible pass: the caller
-  // discards whatever ran).
+  // discards whatever ran). Chunks of at most kCancelChunk items (TBB's simple partitioner; the
+  // auto partitioner's chunks grow to thousands of pixels, 0.16 s of a very fine octree's pass
+  // before a cancel was seen), so a cancel waits for at most one chunk a thread.
+  static constexpr uint32_t kCancelChunk = 256;
   template <class Kernel>
   void for_each_cancellable(uint32_t n, const Kernel& k, const std::atomic<bool>& cancel) {
-    parallel_ranges(n, [&](uint32_t b, uint32_t e) {
+    parallel_chunks(n, kCancelChunk, [&](uint32_t b, uint32_t e) {
       if (cancel.load(std::memory_order_relaxed)) return;
       for (uint32_t i = b; i < e; ++i) k(i);
     });
@@ -102,6 +105,9 @@ class HostExec {
  private:
   // f(begin, end) over [0, n) in parallel chunks.
   static void parallel_ranges(uint32_t n, const std::function<void(uint32_t, uint32_t)>& f);
+  // f(begin, end) over [0, n) in chunks of chunk / 2 to chunk items (TBB simple partitioner).
+  static void parallel_chunks(uint32_t n, uint32_t chunk,
+                              const std::function<void(uint32_t, uint32_t)>& f);
 };
 
 }  // namespace oc

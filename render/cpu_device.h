@@ -47,8 +47,8 @@ class CpuDevice : public HostExec {
     else
       for_each(w * h, k, what);
   }
-  // A flag that stops a pass between chunks of 64 pixels (null: none); the renderer discards a
-  // stopped pass (BackendRenderer::render_pass).
+  // A flag that stops a pass between chunks of at most 256 pixels (null: none); the renderer
+  // discards a stopped pass (BackendRenderer::render_pass).
   void set_cancel(const std::atomic<bool>* cancel) { cancel_ = cancel; }
   bool cancelled() const { return cancel_ && cancel_->load(); }
   // The CPU renders every pass with RenderPassKernel.

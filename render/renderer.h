@@ -84,9 +84,9 @@ class Renderer {
   // Adds `spp` samples per pixel. Blocks until done.
   virtual void render_pass(uint32_t spp) = 0;
   // A flag another thread sets to stop a running pass (the viewer: a change or Esc takes effect
-  // at once, however long the pass). The CPU backend checks it between chunks of 64 pixels; a
-  // stopped pass adds nothing and the accumulation restarts at 0 spp (the caller changes the
-  // frame next). The CUDA backend ignores it (its passes are short kernels). Null: none.
+  // at once, however long the pass). The CPU backend checks it between chunks of at most 256
+  // pixels; a stopped pass adds nothing and the accumulation restarts at 0 spp (the caller changes
+  // the frame next). The CUDA backend ignores it (its passes are short kernels). Null: none.
   virtual void set_cancel_flag(const std::atomic<bool>* flag) { (void)flag; }
   // The accumulation: means, dropped samples, tone mapping into host memory.
   virtual Film& film() = 0;

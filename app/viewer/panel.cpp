@@ -369,6 +369,9 @@ PanelActions draw_panel(ViewSettings& s, const PanelInfo& info, const PanelFrame
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("collapse the panel to a strip");
     ImGui::SameLine();
     ImGui::TextColored(kGreen, "H: help   Tab: hide UI");
+    // The sections scroll in a child above the messages' footer (always a child, so that the
+    // sections' open state keeps its IDs whether a message shows or not).
+    ImGui::BeginChild("##sections", ImVec2(0.0f, -f.footer), false);
     ImGui::TextWrapped("%s", info.model.c_str());
     if (!info.error.empty()) {
       wrapped_colored(kRed, info.error);
@@ -390,6 +393,7 @@ PanelActions draw_panel(ViewSettings& s, const PanelInfo& info, const PanelFrame
         ImGui::TextWrapped("%s", info.screenshot_message.c_str());
     }
     backend_section(info);
+    ImGui::EndChild();
     ImGui::PopItemWidth();
   }
   confirm_build_popup(info, a);

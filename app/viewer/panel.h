@@ -14,6 +14,9 @@ struct PanelFrame {
   double fb_scale = 1.0;  // framebuffer pixels per window unit
   double unit = 1.0;      // framebuffer pixels per design pixel
   int fb_width = 0;
+  // Window units kept free at the docked panel's foot for the messages (the toasts): the sections
+  // scroll above it, so a message never covers a control.
+  float footer = 0.0f;
 };
 
 // The docked panel (or its collapsed strip) with its splitter, the status line with the AOV

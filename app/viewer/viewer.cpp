@@ -157,12 +157,14 @@ void ViewerApp::frame() {
   window_.feed_imgui_keys();
   imgui_.begin_frame();
   const PanelInfo info = panel_info(fw, fh);
-  const PanelFrame panel_frame{layout_, fb_scale_, unit_, fw};
+  const bool panel_open = !settings_.layout.collapsed && !settings_.layout.ui_hidden;
+  const PanelFrame panel_frame{layout_, fb_scale_, unit_, fw,
+                               panel_open ? handoff_.toast_footer(layout_.panel, fb_scale_) : 0.0f};
   const PanelActions actions = draw_panel(settings_, info, panel_frame);
   draw_status_bar(settings_, info, panel_frame);
   draw_light_handle(input.ctrl_held || input.light_dx != 0.0 || input.light_dy != 0.0);
   if (!settings_.layout.ui_hidden) draw_help_overlay(settings_.show_help);
-  handoff_.draw_toasts(layout_.image, fb_scale_);
+  handoff_.draw_toasts(layout_.panel, panel_open, layout_.image, fb_scale_);
   const bool ui_dragging = ImGui::IsAnyItemActive();
   imgui_.end_frame();
 

@@ -242,22 +242,52 @@ void ViewerHandoff::fill(FileInfo& f) const {
   f.last_command = last_command_;
 }
 
-void ViewerHandoff::draw_toasts(const PixelRect& image, double fb_scale) {
+namespace {
+// The toasts' box: at the docked panel's foot, inside it, when it is open; else over the image's
+// foot. In window units.
+struct ToastBox {
+  float x, bottom, width, height;
+};
+ToastBox toast_box(const PixelRect& panel, bool panel_open, const PixelRect& image,
+                   double fb_scale) {
+  const float s = float(fb_scale > 0.0 ? fb_scale : 1.0);
+  const PixelRect& r = panel_open && !panel.empty() ? panel : image;
+  if (r.empty()) {
+    const ImGuiViewport* vp = ImGui::GetMainViewport();
+    return ToastBox{vp->WorkPos.x, vp->WorkPos.y + vp->WorkSize.y, vp->WorkSize.x, vp->WorkSize.y};
+  }
+  return ToastBox{float(r.x) / s, float(r.y + r.h) / s, float(r.w) / s, float(r.h) / s};
+}
+}  // namespace
+
+float ViewerHandoff::toast_footer(const PixelRect& panel, double fb_scale) {
+  const auto& shown = toasts_.shown();
+  if (shown.empty() || panel.empty()) return 0.0f;
+  const ImGuiStyle& st = ImGui::GetStyle();
+  const float pad = ImGui::GetFontSize() * 0.5f;
+  const ToastBox b = toast_box(panel, true, panel, fb_scale);
+  const float wrap = std::max(1.0f, b.width - 2.0f * pad - 2.0f * st.WindowPadding.x);
+  float h = 2.0f * st.WindowPadding.y + 2.0f * pad;
+  bool any_error = false;
+  for (const Toasts::Toast& t : shown) {
+    h += ImGui::CalcTextSize(t.text.c_str(), nullptr, false, wrap).y + st.ItemSpacing.y;
+    any_error = any_error || t.error;
+  }
+  if (any_error) h += ImGui::GetFrameHeight() + st.ItemSpacing.y;  // "dismiss"
+  return std::min(h, 0.5f * b.height);
+}
+
+void ViewerHandoff::draw_toasts(const PixelRect& panel, bool panel_open, const PixelRect& image,
+                                double fb_scale) {
   const auto& shown = toasts_.shown();
   if (shown.empty()) return;
-  // Over the image's foot, inside it: never over a control of the panel or the status strip.
-  const ImGuiViewport* vp = ImGui::GetMainViewport();
   const float pad = ImGui::GetFontSize() * 0.5f;
-  const float s = float(fb_scale > 0.0 ? fb_scale : 1.0);
-  const bool have_image = !image.empty();
-  const float x = have_image ? float(image.x) / s : vp->WorkPos.x;
-  const float bottom = have_image ? float(image.y + image.h) / s : vp->WorkPos.y + vp->WorkSize.y;
-  const float width = have_image ? float(image.w) / s : vp->WorkSize.x;
-  const float height = have_image ? float(image.h) / s : vp->WorkSize.y;
-  const float w = std::max(1.0f, width - 2.0f * pad);
-  ImGui::SetNextWindowPos(ImVec2(x + pad, bottom - pad), ImGuiCond_Always, ImVec2(0.0f, 1.0f));
-  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(w, std::max(1.0f, height - 2.0f * pad)));
-  const float wrap = std::max(1.0f, w - 2.0f * pad);
+  const ToastBox b = toast_box(panel, panel_open, image, fb_scale);
+  const float w = std::max(1.0f, b.width - 2.0f * pad);
+  ImGui::SetNextWindowPos(ImVec2(b.x + pad, b.bottom - pad), ImGuiCond_Always, ImVec2(0.0f, 1.0f));
+  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0),
+                                      ImVec2(w, std::max(1.0f, b.height - 2.0f * pad)));
+  const float wrap = std::max(1.0f, w - 2.0f * ImGui::GetStyle().WindowPadding.x);
   ImGui::SetNextWindowBgAlpha(0.85f);
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav |

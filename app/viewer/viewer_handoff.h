@@ -42,11 +42,13 @@ class ViewerHandoff {
   void after_screenshot(const std::string& png_path);
   void fill(FileInfo& f) const;
   Toasts& toasts() { return toasts_; }
-  // The toasts, errors and messages alike, over the foot of the image (bottom left, as wide as
-  // the image): never over a control of the panel or over the status strip. `image` in
-  // framebuffer pixels (top-left origin; empty: the whole window), fb_scale framebuffer pixels
-  // per ImGui unit. Between NewFrame and Render.
-  void draw_toasts(const PixelRect& image, double fb_scale);
+  // The toasts, errors and messages alike: in the docked panel's footer (toast_footer's height,
+  // which the panel keeps free: the sections scroll above it) when the panel is open, else over
+  // the image's foot; never over a control or the status strip. Rectangles in framebuffer pixels
+  // (top-left origin), fb_scale framebuffer pixels per ImGui unit. Between NewFrame and Render.
+  float toast_footer(const PixelRect& panel, double fb_scale);
+  void draw_toasts(const PixelRect& panel, bool panel_open, const PixelRect& image,
+                   double fb_scale);
 
   // The named actions (keys and panel buttons).
   std::string save_scene(int fb_width, int fb_height);  // returns the path ("" on failure)

@@ -38,6 +38,13 @@ int max_texture_size() {
 }
 }  // namespace
 
+namespace {
+// Seconds since the epoch (OC_VIEWER_LOG_PASSES's times: a test compares them across lines).
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
 ViewerRender::ViewerRender(const RenderJob& job, bool synchronous)
     : asked_backend_(job.backend), frame_(job.frame) {
   if (const char* log = std::getenv("OC_VIEWER_LOG_PASSES")) log_passes_ = log[0] == '1';
@@ -91,6 +98,11 @@ double ViewerRender::event_wait(const ViewSettings& s, bool urgent, double idle_
 
 bool ViewerRender::update(const ViewSettings& s, int fw, int fh, bool interacting) {
   interacting_ = interacting_ || interacting;
+  if (log_passes_ && !change_logged_ && have_applied_ && s.camera != pass_camera_) {
+    std::printf("octocloud: view changed at %.3f\n", wall_seconds());
+    std::fflush(stdout);
+    change_logged_ = true;
+  }
   const bool settle = std::exchange(settle_, false);
   if (pass_.valid()) {
     if (!settle && pass_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
@@ -298,8 +310,8 @@ void ViewerRender::finish_pass() {
   // A stopped pass added nothing (the accumulation restarted): its time says nothing of the rate.
   if (!cancel_pass_.load()) scheduler_.record_pass(seconds, pass_pixels_, pass_spp_);
   if (log_passes_) {
-    const double now =
-        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const double now = wall_seconds();
+    if (!cancel_pass_.load()) change_logged_ = false;
     std::printf("octocloud: pass %s at %.3f: %u spp, %dx%d, %.1f ms, eye %.6f %.6f %.6f\n",
                 cancel_pass_.load() ? "stopped" : "shown", now, renderer_->samples_done(),
                 applied_.frame.width, applied_.frame.height, seconds * 1e3, pass_camera_.eye.x,

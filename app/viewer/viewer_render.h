@@ -164,6 +164,7 @@ class ViewerRender final : public OctreeSink {
   // OC_VIEWER_LOG_PASSES=1 (tests): each finished or stopped pass on stdout with the wall-clock
   // time, so a test can measure how soon a change is shown.
   bool log_passes_ = false;
+  bool change_logged_ = false;        // the view's change since the last shown pass was logged
   double accumulated_seconds_ = 0.0;  // pass time since the accumulation last restarted
   uint32_t accumulated_spp_ = 0;      // samples_done_ when it was last added to
   double light_cache_seconds_ = 0.0;

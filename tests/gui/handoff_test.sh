@@ -50,10 +50,10 @@ cat err.txt
 grep -q "/nonexistent/model.obj" err.txt || fail "bad model: stderr does not name the file"
 "$bin" view "${common[@]}" --frames 3 --screenshot "$work/good.png" --screenshot-panel > /dev/null 2>&1 ||
   fail "good model with the panel"
-# Right of the panel (which ends before 40% of the width at this size), at the image's foot: the
-# toast; none over the status strip at the image's top.
-check $png redtext bad.png 0.40 0.6 1.0 1.0 30
-check $png redtext bad.png 0.40 0.0 1.0 0.06 0 0
+# The toast in the docked panel's footer (the panel ends before 40% of the width at this size;
+# its sections scroll above the footer), nothing red over the image or the status strip.
+check $png redtext bad.png 0.0 0.8 0.38 1.0 30
+check $png redtext bad.png 0.40 0.0 1.0 1.0 0 0
 # No model, yet the image shows the sky (and the ground), not the window's dark clear colour.
 check $png bright bad.png 0.45 0.12 0.95 0.25 120
 check $png redtext good.png 0.40 0.0 1.0 1.0 0 5

@@ -395,7 +395,7 @@ confirm_inner() {
   start_viewer confirm --spp 2 || return
   sleep 2.5
   snap before p 2
-  # 480x360 with the docked panel at the default scale: the resolution slider spans x 110-208 at
+  # 480x360 with the docked panel at the default scale: the resolution slider spans x 110-196 at
   # y 103 of the window (a screenshot of this layout shows it there); its left end is the finest.
   xdotool mousemove --window "$wid" 112 103 click 1
   sleep 1.5
@@ -415,8 +415,9 @@ undo_inner() {
   start_viewer undo --spp 2 || return
   sleep 2.5
   snap before p 2
-  # The resolution slider (x 110-208 at y 103, as in confirm): near its coarse end, a cheap build.
-  xdotool mousemove --window "$wid" 200 103 click 1
+  # The resolution slider (x 110-196 at y 103, as in confirm; its label "resolution" right of it):
+  # near its coarse end, a cheap build.
+  xdotool mousemove --window "$wid" 188 103 click 1
   sleep 2.5
   snap changed p 2
   check $png differ before.png changed.png 0.001
@@ -625,33 +626,34 @@ change_inner() {
   sleep 1
   local first
   first=$(grep "pass shown" out.txt | head -1)
+  # Timed by the viewer from the moment it sees the view change (OC_VIEWER_LOG_PASSES) to the
+  # first shown pass of a moved view: what the user waits for, without xdotool's own latency.
+  local shown=""
   xdotool mousemove --window "$wid" 500 240 mousedown 1
   for i in $(seq 1 5); do xdotool mousemove --window "$wid" $((500 + 12 * i)) 240; sleep 0.02; done
   xdotool mouseup 1
-  local t_end shown=""
-  t_end=$($py -c "import time; print(f'{time.time():.3f}')")
   for i in $(seq 1 100); do
-    # The first pass of the new view shown after the drag ended (its eye is not the start's).
-    shown=$($py - "$t_end" "${first##*eye }" out.txt <<'PY'
+    shown=$($py - "${first##*eye }" out.txt <<'PY'
 import sys
-t_end, eye0 = float(sys.argv[1]), sys.argv[2].split()
-for line in open(sys.argv[3]):
-    if "pass shown at" not in line:
-        continue
-    t = float(line.split("pass shown at ")[1].split(":")[0])
-    if t >= t_end and line.split("eye ")[1].split() != eye0:
-        print(f"{t - t_end:.3f} {line.strip()}")
+eye0, changed, seen = sys.argv[1].split(), None, False
+for line in open(sys.argv[2]):
+    seen = seen or "pass shown at" in line  # the change before the first pass is the start's
+    if changed is None and seen and "view changed at" in line:
+        changed = float(line.split("view changed at ")[1])
+    elif changed is not None and "pass shown at" in line and line.split("eye ")[1].split() != eye0:
+        t = float(line.split("pass shown at ")[1].split(":")[0])
+        print(f"{t - changed:.3f} {line.strip()}")
         break
 PY
 )
     [ -n "$shown" ] && break
     sleep 0.05
   done
-  grep "pass \(stopped\|shown\)" out.txt | head -8
+  grep "pass \(stopped\|shown\)\|view changed" out.txt | head -8
   if [ -z "$shown" ]; then
     fail "the orbit during a long pass was not shown within 5 s"
   else
-    echo "the orbit during a long pass showed after ${shown%% *} s: ${shown#* }"
+    echo "the orbit during a long pass showed ${shown%% *} s after the view changed: ${shown#* }"
     $py -c "import sys; sys.exit(0 if ${shown%% *} < 0.3 else 1)" ||
       fail "the orbit took ${shown%% *} s to show (over 0.3 s)"
   fi
