@@ -202,14 +202,16 @@ OctreeEstimate estimate_grid_octree(const GridFrame& f, double r, Interpolation 
   OctreeEstimate e;
   const double n = double(f.voxels);
   const bool native = std::fabs(r - f.voxel_world) <= kNativeTolerance * f.voxel_world;
-  double box = 1.0;
-  for (int k = 0; k < 3; ++k)
-    box *= std::ceil((double(f.hi[k]) - double(f.lo[k]) + 1.0) * f.voxel_world / r) + 1.0;
+  // The leaf cells the voxels' box can touch (one more a side than its width in leaves), and for
+  // linear interpolation the cells between voxel centres: one more layer again.
+  double box = 1.0, box1 = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double span = std::ceil((double(f.hi[k]) - double(f.lo[k]) + 1.0) * f.voxel_world / r);
+    box *= span + 1.0;
+    box1 *= span + 2.0;
+  }
   const double voxel_leaves = native ? n : std::min(n * 8.0, box);
-  // Linear: the cells between voxel centres, at most 8 a voxel and one more layer than the box.
-  double box1 = 1.0;
-  for (int k = 0; k < 3; ++k)
-    box1 *= std::ceil((double(f.hi[k]) - double(f.lo[k]) + 1.0) * f.voxel_world / r) + 2.0;
+  // Linear: at most 8 cells a voxel.
   const bool linear = interpolation == Interpolation::Linear;
   const double leaves = linear ? std::min(voxel_leaves * 8.0, box1) : voxel_leaves;
   e.leaves = uint64_t(std::min(leaves, 1.8e19));

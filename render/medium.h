@@ -3,10 +3,10 @@
 // Density::Coverage, or a volume model's density), zero outside the leaves; or, for a volume
 // built with linear interpolation, sigma_t times the trilinear blend of the leaf's 8 corner
 // densities, whose optical depth along a chord is the integral of a cubic (exact, no sampling).
-// Along a ray the optical depth is piecewise linear in t, so it is read off the traversal's leaf
-// intervals exactly: transmittance is exp(-optical depth) (no tracking noise) and a free-flight
-// distance is sampled by inverting it inside the leaf where it falls (no majorant, no null
-// collisions, no ray marching).
+// Along a ray the optical depth is piecewise linear in t (piecewise quartic, for linear
+// interpolation), so it is read off the traversal's leaf intervals exactly: transmittance is
+// exp(-optical depth) (no tracking noise) and a free-flight distance is sampled by inverting it
+// inside the leaf where it falls (no majorant, no null collisions, no ray marching).
 //
 // Precision: the traversal decides which leaves a ray passes (octree/traversal.h); the chord of
 // each is recomputed here in double from the leaf's box (planes root_min + k * resolution, the
@@ -97,7 +97,7 @@ struct LeafExtinction {
   const float* density;     // per leaf, a volume model's density (octree/build_grid.h); or null
   // A linearly interpolated volume's 8 corner densities a leaf (Octree::density_corners), or
   // null: the extinction inside a leaf is then sigma_t times their trilinear blend (the
-  // visitors below call linear_chord instead of operator()).
+  // visitors below integrate trilinear_chord instead of calling operator()).
   const float* corners = nullptr;
   OC_HD double operator()(uint32_t leaf) const {
     if (density) return double(sigma_t) * double(density[leaf]);

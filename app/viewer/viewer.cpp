@@ -57,8 +57,7 @@ ViewerApp::ViewerApp(const RenderJob& job, const ViewFlags& flags, Window& windo
   settings_.target_spp = job.spp;
   settings_.resolution = job.build.resolution;
   settings_.fill = job.build.fill;
-  settings_.volume = VolumeChoices{job.build.grid_name, job.build.density_cutoff,
-                                   job.build.keep_units, job.build.interpolation};
+  settings_.volume = volume_choices(job.build);
   settings_.screenshot_with_panel = flags.with_panel;
   model_.set_gpu_build(render_.on_gpu());
   settings_.aov = job.frame.aov;

@@ -36,9 +36,7 @@ int max_texture_size() {
   }();
   return size;
 }
-}  // namespace
 
-namespace {
 // Seconds since the epoch (OC_VIEWER_LOG_PASSES's times: a test compares them across lines).
 double wall_seconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();

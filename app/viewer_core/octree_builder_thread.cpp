@@ -124,10 +124,7 @@ BuildResult OctreeBuilderThread::execute(const BuildRequest& r, uint64_t id) {
     options.fill = r.fill;
     options.coverage = r.coverage;
     options.resolution_from_grid = r.resolution_from_grid && out.loaded_mesh;
-    options.grid_name = r.volume.grid_name;
-    options.density_cutoff = r.volume.density_cutoff;
-    options.keep_units = r.volume.keep_units;
-    options.interpolation = r.volume.interpolation;
+    apply_volume_choices(r.volume, options);
     options.max_octree_mb = octree_budget_mb(r, memory_mb, *out.mesh);
     if (options.max_octree_mb < r.max_octree_mb)
       options.budget_note = "what --max-memory-mb leaves after the mesh";

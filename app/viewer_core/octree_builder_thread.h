@@ -33,7 +33,7 @@ struct BuildRequest {
   // A volume model (.vdb, .nvdb): build at the grid's own voxel size (a model just loaded), and
   // which grid to read (empty: 'density', else the only float grid).
   bool resolution_from_grid = false;
-  VolumeChoices volume;  // grid, cutoff, units, interpolation (app/viewer_core/view_settings.h)
+  VolumeChoices volume;  // grid, cutoff, units, interpolation (app/viewer_core/volume_choices.h)
 };
 
 struct BuildResult {

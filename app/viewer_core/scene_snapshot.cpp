@@ -14,10 +14,7 @@ RenderJob shown_job(const ShownView& v) {
   job.model = v.model;
   job.build.resolution = v.resolution;
   job.build.fill = v.fill;
-  job.build.grid_name = v.volume.grid_name;
-  job.build.density_cutoff = v.volume.density_cutoff;
-  job.build.keep_units = v.volume.keep_units;
-  job.build.interpolation = v.volume.interpolation;
+  apply_volume_choices(v.volume, job.build);
   job.scene = v.scene;
   job.build.coverage = needs_coverage(v.scene);
   job.camera = v.camera;

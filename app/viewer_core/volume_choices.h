@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "octree/build.h"
 #include "octree/octree.h"
 
 namespace oc {
@@ -16,5 +17,16 @@ struct VolumeChoices {
   bool keep_units = false;
   Interpolation interpolation = Interpolation::Box;
 };
+
+// The choices of a build's options, and the options given the choices (the other fields kept).
+inline VolumeChoices volume_choices(const BuildOptions& o) {
+  return VolumeChoices{o.grid_name, o.density_cutoff, o.keep_units, o.interpolation};
+}
+inline void apply_volume_choices(const VolumeChoices& v, BuildOptions& o) {
+  o.grid_name = v.grid_name;
+  o.density_cutoff = v.density_cutoff;
+  o.keep_units = v.keep_units;
+  o.interpolation = v.interpolation;
+}
 
 }  // namespace oc

@@ -108,6 +108,16 @@ shot() {
   done
   fail "no finished image for $name"
 }
+# Waits (up to 5 s) for a saved scene file other than $1 and prints the newest ("" if none).
+new_scene() {
+  local f=""
+  for _ in $(seq 1 50); do
+    f=$(ls -t "$shots"/octocloud-*.json 2>/dev/null | head -1)
+    [ -n "$f" ] && [ "$f" != "$1" ] && break
+    sleep 0.1
+  done
+  echo "$f"
+}
 shot start
 check $png size start.png 480 360
 grep -q "^$shots/octocloud-.*spp.*\.pfm$" out.txt || fail "the .pfm path is not printed on stdout"
@@ -124,12 +134,7 @@ sleep 0.5
 shot orbited
 check $png differ start.png orbited.png 0.05
 xdotool key ctrl+s
-scene=""
-for _ in $(seq 1 50); do
-  scene=$(ls -t "$shots"/octocloud-*.json 2>/dev/null | head -1)
-  [ -n "$scene" ] && break
-  sleep 0.1
-done
+scene=$(new_scene "")
 if [ -z "$scene" ]; then
   fail "Ctrl+S wrote no scene file"
 else
@@ -157,12 +162,7 @@ sleep 0.5
 shot lit
 check $png differ orbited.png lit.png 0.02
 xdotool key ctrl+s
-lit_scene=""
-for _ in $(seq 1 50); do
-  lit_scene=$(ls -t "$shots"/octocloud-*.json 2>/dev/null | head -1)
-  [ -n "$lit_scene" ] && [ "$lit_scene" != "$scene" ] && break
-  sleep 0.1
-done
+lit_scene=$(new_scene "$scene")
 if [ -z "$scene" ] || [ -z "$lit_scene" ] || [ "$lit_scene" = "$scene" ]; then
   fail "Ctrl+S after the light drag wrote no new scene file"
 else
