@@ -2,6 +2,7 @@
 // filter against brute-force averaging, and every bad input refused with one clear line.
 #include <gtest/gtest.h>
 #include <nanovdb/NanoVDB.h>
+#include <nanovdb/util/GridChecksum.h>
 #include <nanovdb/util/GridValidator.h>
 #include <nanovdb/util/IO.h>
 #include <sys/stat.h>
@@ -9,8 +10,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <random>
 #include <sstream>
@@ -425,6 +428,52 @@ TEST(VolumeFiles, NanoVdbTruncatedOrCorruptIsOneLine) {
   small.max_mesh_bytes = 4096;
   EXPECT_HAS(load_error(dir.write("ok.nvdb", real), {}, small), "over the memory budget");
   EXPECT_HAS(load_error(dir.path("ok.nvdb"), GridSelection{"temperature"}), "no grid named");
+}
+
+// The frame marker's blind-data records, made hostile with the checksum recomputed (so NanoVDB's
+// validator passes and the reader's own bounds checks are what refuse them): records outside the
+// buffer, a name without its terminator, the marker's data outside the buffer. A marker with
+// another value is read as no marker.
+TEST(VolumeFiles, NanoVdbFrameMarkerRecordsAreChecked) {
+  VolumeDir dir;
+  const std::string real = nanovdb_bunny(dir);
+  ASSERT_TRUE(load_mesh(real).grid->octocloud_frame);
+  int variant = 0;
+  auto rewrite = [&](const std::function<void(nanovdb::NanoGrid<float>&)>& edit) {
+    auto handle = nanovdb::io::readGrid(real);
+    nanovdb::NanoGrid<float>* g = handle.grid<float>();
+    EXPECT_NE(g, nullptr);
+    edit(*g);
+    nanovdb::updateChecksum(*g, nanovdb::ChecksumMode::Full);
+    const std::string out = dir.path("marker-" + std::to_string(variant++) + ".nvdb");
+    nanovdb::io::writeGrid(out, handle, nanovdb::io::Codec::NONE);
+    return out;
+  };
+  auto meta = [](nanovdb::NanoGrid<float>& g) {
+    return const_cast<nanovdb::GridBlindMetaData*>(&g.blindMetaData(0));
+  };
+  EXPECT_HAS(load_error(rewrite([](nanovdb::NanoGrid<float>& g) {
+               g.data()->mBlindMetadataOffset = int64_t(g.gridSize()) + 64;
+             })),
+             "blind data records outside");
+  EXPECT_HAS(load_error(rewrite(
+                 [](nanovdb::NanoGrid<float>& g) { g.data()->mBlindMetadataCount = 1u << 30; })),
+             "blind data records outside");
+  EXPECT_HAS(load_error(rewrite([&](nanovdb::NanoGrid<float>& g) {
+               std::memset(meta(g)->mName, 'x', sizeof(meta(g)->mName));
+             })),
+             "without its terminator");
+  EXPECT_HAS(load_error(rewrite([&](nanovdb::NanoGrid<float>& g) {
+               meta(g)->mByteOffset = int64_t(g.gridSize()) * 4;
+             })),
+             "frame marker outside");
+  EXPECT_HAS(
+      load_error(rewrite([&](nanovdb::NanoGrid<float>& g) { meta(g)->mElementCount = 1u << 20; })),
+      "frame marker outside");
+  const std::string other = rewrite([&](nanovdb::NanoGrid<float>& g) {
+    std::memcpy(const_cast<char*>(meta(g)->getBlindData<char>()), "wrong", 5);
+  });
+  EXPECT_FALSE(load_mesh(other).grid->octocloud_frame);
 }
 
 TEST(VolumeFiles, FifoIsRefusedAtOnce) {
