@@ -44,6 +44,7 @@ find_package(OpenEXR CONFIG QUIET)
 # Host code must round like the device code (no contraction into FMA) so that the CPU reference
 # and the CUDA backend compute bit-identical rays and traversals.
 set(OC_HOST_FLAGS -ffp-contract=off -Wall -Wextra)
+include(cmake/HostArch.cmake)
 
 # ---- CUDA -----------------------------------------------------------------------------------
 set(OC_HAVE_CUDA OFF)

@@ -25,8 +25,12 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
       "                            or with the CPU builder (the reference)\n"
       "  OC_CUDA_BLOCK=N           CUDA threads per block (a multiple of 32, 32..1024; default 64)\n"
       "  OC_CUDA_PIXELS=rows       CUDA render kernels take pixels in rows instead of 8x4 tiles\n"
-      "  OC_CUDA_DESIGN=wavefront  a wavefront design with stream compaction instead of\n"
-      "                            the megakernel\n"
+      "  OC_CUDA_DESIGN=D          how CUDA beauty passes run: megakernel (one pixel a thread),\n"
+      "                            regenerate (persistent threads that start a new path where\n"
+      "                            one ends) or wavefront (stream compaction); unset: regenerate\n"
+      "                            for the physical medium, megakernel for the opacity model\n"
+      "  OC_CUDA_REGEN_REGS=N      register cap of the regenerating kernels (64, 80, 96 or 128,\n"
+      "                            the default)\n"
       "  OCTOCLOUD_ASSETS=DIR      where the bundled models and scenes are\n"
       "  XDG_STATE_HOME=DIR        where the viewer keeps its recent models");
   // clang-format on

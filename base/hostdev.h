@@ -12,6 +12,15 @@
 #define OC_INLINE inline
 #endif
 
+// OC_HOST_INLINE: a function the host compiler must inline too (a visitor called once a leaf,
+// whose call the compiler left out of line: BENCHMARKS.md, session 16); nvcc inlines device
+// functions by its own measure.
+#if defined(__GNUC__) && !defined(__CUDA_ARCH__)
+#define OC_HOST_INLINE __attribute__((always_inline))
+#else
+#define OC_HOST_INLINE
+#endif
+
 #if defined(__CUDA_ARCH__)
 #define OC_ON_DEVICE 1
 #else

@@ -135,6 +135,24 @@ OC_HD OC_INLINE LeafExtinction leaf_extinction(const RenderParams& p) {
 // the opacity model's inline it.
 constexpr bool kOutlinePhysicalSetup = true;
 
+// Whether the sphere or the ground blocks the segment from x to y (a shadow ray's transmittance
+// is then 0, with no traversal).
+OC_HD OC_INLINE bool shadow_blocked(const Scene& s, const Vec3& x, const Vec3& y) {
+  if (s.sphere && hit_sphere(s, Ray{x, y - x}, kRayEpsilon, 1.0f) > 0.0f) return true;
+  return s.ground && ((x.y - s.ground_y) * (y.y - s.ground_y) < 0.0f);
+}
+
+// A physical shadow ray's optical-depth walk: the threshold's cutoff, and the roulette seeded from
+// the path's stream (without advancing it) when path_rng is given and the scene has it on.
+OC_HD OC_INLINE DepthWalk shadow_walk(const Scene& s, const Rng* path_rng) {
+  DepthWalk w{tau_cutoff(s.threshold)};
+  if (path_rng && s.shadow_roulette > 0.0f) {
+    w.roulette_tau = double(s.shadow_roulette);
+    w.roulette = Rng{pcg_hash(path_rng->state ^ 0x68e31da4u)};
+  }
+  return w;
+}
+
 template <CloudModel M, bool G>
 OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, const Vec3& x,
                                                        const Vec3& y, uint32_t skip_leaf,
@@ -142,15 +160,10 @@ OC_HD OC_SHADOW_LINKAGE float shadow_transmittance_for(const RenderParams& p, co
                                                        const Rng* path_rng = nullptr) {
   const Scene& s = p.scene;
   const Ray ray{x, y - x};
-  if (s.sphere && hit_sphere(s, ray, kRayEpsilon, 1.0f) > 0.0f) return 0.0f;
-  if (s.ground && ((x.y - s.ground_y) * (y.y - s.ground_y) < 0.0f)) return 0.0f;
+  if (shadow_blocked(s, x, y)) return 0.0f;
   if constexpr (M == CloudModel::Physical) {
     OpticalDepthVisitor v{RayChords(p.tree.header, ray), leaf_extinction<G>(p), 0.0, 1.0,
-                          tau_cutoff(s.threshold)};
-    if (path_rng && s.shadow_roulette > 0.0f) {
-      v.roulette_tau = double(s.shadow_roulette);
-      v.roulette = Rng{pcg_hash(path_rng->state ^ 0x68e31da4u)};
-    }
+                          shadow_walk(s, path_rng)};
     traverse<Ray, OpticalDepthVisitor, kOutlinePhysicalSetup>(p.tree, ray, 0.0f, 1.0f, v);
     return v.transmittance();
   } else {
@@ -252,9 +265,14 @@ OC_HD OC_INLINE Vec3 sample_cosine(Vec3 n, Rng& rng) {
   return t * lx + b * ly + n * lz;
 }
 
-// A path in flight: what one bounce of the path tracer reads and writes. The megakernel runs a
-// path's bounces in a loop (render_sample); the wavefront backend variant stores paths between
-// bounce kernels and compacts the live ones (render/cuda/wavefront.cu).
+// What a physical path does after its pending shadow ray (PathState::pending).
+constexpr uint8_t kShadowNone = 0, kShadowCollision = 1, kShadowGround = 2;
+
+// A path in flight: what one step of the path tracer reads and writes (a bounce of the opacity
+// model; one traversal of the physical medium). The megakernel runs a path's steps in a loop
+// (render_sample), the regenerating kernel the steps of one path after another
+// (render/cuda/regenerate.cuh); the wavefront backend variant stores paths between step kernels
+// and compacts the live ones (render/cuda/wavefront.cuh).
 struct PathState {
   Ray ray;
   Vec3 beta;      // path throughput
@@ -263,6 +281,14 @@ struct PathState {
   uint32_t bounce;          // surface interactions so far
   uint32_t volume_bounces;  // scattering events in the physical medium so far
   bool alive;
+  // The physical medium only (path_step_for runs one traversal a call): the shadow ray to trace
+  // next, from shadow_from to shadow_to, and what the path does after it (kShadow*).
+  uint8_t pending = kShadowNone;
+  Vec3 shadow_from, shadow_to;
+  Vec3 after;  // after a collision: the unit direction w before it; at the ground: the normal
+  // The light's factor but the transmittance, as a ratio: hg / d^2 after a collision, cos /
+  // (pi d^2) at the ground (kept apart so the product rounds as (T a) / b, as it always did).
+  float nee_a, nee_b;
 };
 
 OC_HD OC_INLINE PathState path_begin(const RenderParams& p, int i, int j, uint32_t sample) {
@@ -280,125 +306,47 @@ OC_HD OC_INLINE PathState path_begin(const RenderParams& p, int i, int j, uint32
   st.bounce = 0;
   st.volume_bounces = 0;
   st.alive = true;
+  st.pending = kShadowNone;
   return st;
 }
 
-// The physical medium along [0, t_surface) of the path's ray (render/medium.h). Returns false when
-// the ray reaches the surface or the sky, its weight already in st.beta (1 for a sampled free
-// flight that passed, the exact transmittance for a medium that only absorbs); true when the step
-// ends here: a collision (next-event estimation to the light, then a direction from the phase
-// function; st.alive says whether the path goes on) or a path absorbed.
-template <bool G>
-OC_HD inline bool medium_segment(const RenderParams& p, PathState& st, float t_surface) {
-  const Scene& s = p.scene;
-  const RayChords chords(p.tree.header, st.ray);
-  const double tmax = double(t_surface);
-  if (!(max_component(s.cloud_albedo) > 0.0f)) {  // albedo 0: nothing scatters, no sampling
-    OpticalDepthVisitor v{chords, leaf_extinction<G>(p), 0.0, tmax, tau_cutoff(s.threshold)};
-    traverse<Ray, OpticalDepthVisitor, kOutlinePhysicalSetup>(p.tree, st.ray, 0.0f, t_surface, v);
-    const float tr = v.tau < v.tau_stop ? transmittance_of(v.tau) : 0.0f;
-    // Emission sigma_a E along the chord, all absorbed: E (1 - T) (docs/method.md, section 8).
-    if (max_component(s.emission) > 0.0f) st.radiance += st.beta * s.emission * (1.0f - tr);
-    if (!(tr > 0.0f)) return true;
-    st.beta *= tr;
-    return false;
-  }
-  FreeFlightVisitor v{chords, leaf_extinction<G>(p), 0.0, tmax, sample_optical_depth(st.rng)};
-  traverse<Ray, FreeFlightVisitor, kOutlinePhysicalSetup>(p.tree, st.ray, 0.0f, t_surface, v);
-  if (v.t_hit < 0.0) return false;
-  // A collision at x: it scatters with probability albedo = sigma_s / sigma_t, carried as a weight.
-  const Vec3 x = st.ray.o + st.ray.d * float(v.t_hit);
-  const Vec3 w = normalize(st.ray.d);
-  // Emission at the collision: it absorbs with probability 1 - albedo, and then gives E.
-  if (max_component(s.emission) > 0.0f)
-    st.radiance += st.beta * (Vec3(1.0f) - s.cloud_albedo) * s.emission;
-  st.beta *= s.cloud_albedo;
-  if (max_component(s.light_intensity) > 0.0f) {
-    // In-scattered light: I p(w . wi) T / d^2 (the point light's radiant intensity over d^2).
-    const Vec3 y = sample_light(s, st.rng);
-    const Vec3 wi = y - x;
-    const float d2 = dot(wi, wi);
-    const float tr = shadow_transmittance_for<CloudModel::Physical, G>(p, x, y, ~0u, 0.0f, &st.rng);
-    if (tr > 0.0f && d2 > 0.0f)
-      st.radiance +=
-          st.beta * s.light_intensity * (tr * hg_phase(dot(w, wi) * (1.0f / sqrtf(d2)), s.g) / d2);
-  }
-  if (++st.volume_bounces >= s.max_volume_bounces) return true;
-  st.ray = Ray{x, sample_hg(w, s.g, st.rng)};
+// The physical medium's path, one traversal a call (render/medium.h): either the path's ray to the
+// nearest surface (a free flight, or the exact transmittance where the medium only absorbs) or
+// the pending shadow ray of its last collision or ground hit, both through the one traversal call
+// site below, so that the lanes of a warp tracing either step through the same loop together
+// (issue 20). The random draws, their order and every value are those of a whole bounce in one
+// call (the shadow ray's roulette draws from a stream of its own), so the images are the same.
+// Clears st.alive when the path ends.
+
+// The continuation after a collision's next-event estimation: the event count, the next
+// direction from the phase function, and the Russian roulette from the fourth event on.
+OC_HD OC_INLINE void after_collision(const Scene& s, PathState& st) {
+  if (++st.volume_bounces >= s.max_volume_bounces) return;
+  st.ray = Ray{st.shadow_from, sample_hg(st.after, s.g, st.rng)};
   // Russian roulette from the fourth scattering event on: survive with probability max(beta).
   if (st.volume_bounces >= 4) {
     const float q = fminf(1.0f, max_component(st.beta));
     if (q < 1.0f) {
-      if (!(st.rng.uniform() < q)) return true;
+      if (!(st.rng.uniform() < q)) return;
       st.beta = st.beta * (1.0f / q);
     }
   }
   st.alive = true;
-  return true;
 }
 
-// One bounce: the cloud in front of the nearest surface, then the surface (direct light and the
-// next direction) or the sky. Clears st.alive when the path ends.
-template <CloudModel M, bool G>
-OC_HD inline void path_step_for(const RenderParams& p, PathState& st) {
-  const Scene& s = p.scene;
-  const float inf = oc_inf();
+// The continuation at a surface after its direct light (the ground's shadow ray, or none): the
+// next ray from the ground (st.shadow_from, normal st.after) or the sphere (hit at x), and the
+// Russian roulette from the third bounce on. bounce: surface interactions before this one.
+OC_HD OC_INLINE void after_surface(const Scene& s, PathState& st, int surface, const Vec3& x,
+                                   uint32_t bounce) {
+  if (bounce + 1 >= s.max_bounces) return;  // the last still gathered direct light
   Ray& ray = st.ray;
   Vec3& beta = st.beta;
-  Rng& rng = st.rng;
-  const uint32_t bounce = st.bounce;
-  st.alive = false;
-  // Nearest surface.
-  float t_surface = inf;
-  int surface = 0;  // 0 none, 1 ground, 2 sphere
-  if (s.ground && ray.d.y != 0.0f) {
-    const float t = (s.ground_y - ray.o.y) / ray.d.y;
-    if (t > kRayEpsilon) {
-      t_surface = t;
-      surface = 1;
-    }
-  }
-  if (s.sphere) {
-    const float t = hit_sphere(s, ray, kRayEpsilon, t_surface);
-    if (t > 0.0f) {
-      t_surface = t;
-      surface = 2;
-    }
-  }
-  // The cloud in front of it.
-  if constexpr (M == CloudModel::Physical) {
-    if (medium_segment<G>(p, st, t_surface)) return;
-  } else {
-    CompositeVisitorFor<G> cv{&p, &rng};
-    traverse(p.tree, ray, 0.0f, t_surface, cv);
-    st.radiance += beta * cv.radiance;
-    if (cv.absorbed) return;
-    beta *= cv.transmittance;
-  }
-  st.bounce = bounce + 1;
-  if (surface == 0) {
-    st.radiance += beta * s.sky;
-    return;
-  }
-  // max_bounces counts surface interactions: the last one still gathers direct light.
-  const bool last = bounce + 1 >= s.max_bounces;
-  const Vec3 x = ray.o + ray.d * t_surface;
-  if (surface == 1) {
-    const Vec3 n(0.0f, ray.o.y > s.ground_y ? 1.0f : -1.0f, 0.0f);
-    // Direct light through the cloud.
-    const Vec3 y = sample_light(s, rng);
-    const Vec3 wi = y - x;
-    const float d2 = dot(wi, wi);
-    const float cos_l = dot(n, wi) * (1.0f / sqrtf(d2));
-    if (cos_l > 0.0f) {
-      const float tr = shadow_transmittance_for<M, G>(p, x + n * kRayEpsilon, y, ~0u, 0.0f, &rng);
-      st.radiance += beta * s.ground_albedo * s.light_intensity * (tr * cos_l / (kPi * d2));
-    }
-    if (last) return;
+  if (surface == 1) {  // from the ground: st.shadow_from (x lifted by kRayEpsilon), normal st.after
+    const Vec3 n = st.after;
     beta *= s.ground_albedo;
-    ray = Ray{x + n * kRayEpsilon, sample_cosine(n, rng)};
+    ray = Ray{st.shadow_from, sample_cosine(n, st.rng)};
   } else {
-    if (last) return;  // a specular surface has no direct light from a point light
     Vec3 n = (x - s.sphere_center) * (1.0f / s.sphere_radius);
     const Vec3 d = normalize(ray.d);
     beta *= s.sphere_tint;
@@ -414,7 +362,7 @@ OC_HD inline void path_step_for(const RenderParams& p, PathState& st) {
       }
       float cos_t;
       const float f = fresnel_dielectric(cos_i, eta, cos_t);
-      if (rng.uniform() < f) {
+      if (st.rng.uniform() < f) {
         ray = Ray{x + n * kRayEpsilon, reflect(d, n)};
       } else {
         const Vec3 t = d * eta + n * (eta * cos_i - cos_t);
@@ -425,10 +373,191 @@ OC_HD inline void path_step_for(const RenderParams& p, PathState& st) {
   // Russian roulette from the third bounce on.
   if (bounce >= 2) {
     const float q = fminf(0.95f, max_component(beta));
-    if (!(rng.uniform() < q)) return;
+    if (!(st.rng.uniform() < q)) return;
     beta = beta * (1.0f / q);
   }
   st.alive = true;
+}
+
+template <bool G>
+OC_HD inline void physical_path_step(const RenderParams& p, PathState& st) {
+  const Scene& s = p.scene;
+  const uint8_t pending = st.pending;
+  st.alive = false;
+  st.pending = kShadowNone;
+  // The ray of this step, and its visitor.
+  const bool absorb_only = !(max_component(s.cloud_albedo) > 0.0f);  // nothing scatters
+  float t_surface = oc_inf();
+  int surface = 0;  // 0 none, 1 ground, 2 sphere
+  Ray ray = st.ray;
+  if (pending != kShadowNone) {
+    ray = Ray{st.shadow_from, st.shadow_to - st.shadow_from};
+    t_surface = 1.0f;
+  } else {
+    if (s.ground && ray.d.y != 0.0f) {
+      const float t = (s.ground_y - ray.o.y) / ray.d.y;
+      if (t > kRayEpsilon) {
+        t_surface = t;
+        surface = 1;
+      }
+    }
+    if (s.sphere) {
+      const float t = hit_sphere(s, ray, kRayEpsilon, t_surface);
+      if (t > 0.0f) {
+        t_surface = t;
+        surface = 2;
+      }
+    }
+  }
+  const bool flight = pending == kShadowNone && !absorb_only;
+  MediumVisitor v{RayChords(p.tree.header, ray),
+                  leaf_extinction<G>(p),
+                  0.0,
+                  double(t_surface),
+                  flight,
+                  FlightWalk{0.0},
+                  DepthWalk{tau_cutoff(s.threshold)}};
+  if (flight) v.flight_walk.target = sample_optical_depth(st.rng);
+  if (pending != kShadowNone) v.depth_walk = shadow_walk(s, &st.rng);
+  traverse<Ray, MediumVisitor, kOutlinePhysicalSetup>(p.tree, ray, 0.0f, t_surface, v);
+
+  if (pending != kShadowNone) {  // the shadow ray's answer, then what follows it
+    const float tr = v.depth_walk.transmittance();
+    if (pending == kShadowCollision) {
+      if (tr > 0.0f && st.nee_b > 0.0f)
+        st.radiance += st.beta * s.light_intensity * (tr * st.nee_a / st.nee_b);
+      after_collision(s, st);
+    } else {
+      st.radiance += st.beta * s.ground_albedo * s.light_intensity * (tr * st.nee_a / st.nee_b);
+      after_surface(s, st, 1, st.shadow_from, st.bounce - 1);
+    }
+    return;
+  }
+  if (absorb_only) {
+    const float tr =
+        v.depth_walk.tau < v.depth_walk.tau_stop ? transmittance_of(v.depth_walk.tau) : 0.0f;
+    // Emission sigma_a E along the chord, all absorbed: E (1 - T) (docs/method.md, section 8).
+    if (max_component(s.emission) > 0.0f) st.radiance += st.beta * s.emission * (1.0f - tr);
+    if (!(tr > 0.0f)) return;
+    st.beta *= tr;
+  } else if (v.flight_walk.t_hit >= 0.0) {
+    // A collision at x: it scatters with probability albedo = sigma_s / sigma_t, carried as a
+    // weight.
+    const Vec3 x = st.ray.o + st.ray.d * float(v.flight_walk.t_hit);
+    const Vec3 w = normalize(st.ray.d);
+    // Emission at the collision: it absorbs with probability 1 - albedo, and then gives E.
+    if (max_component(s.emission) > 0.0f)
+      st.radiance += st.beta * (Vec3(1.0f) - s.cloud_albedo) * s.emission;
+    st.beta *= s.cloud_albedo;
+    st.shadow_from = x;
+    st.after = w;
+    if (max_component(s.light_intensity) > 0.0f) {
+      // In-scattered light: I p(w . wi) T / d^2 (the point light's radiant intensity over d^2),
+      // T from the shadow ray traced next.
+      const Vec3 y = sample_light(s, st.rng);
+      const Vec3 wi = y - x;
+      const float d2 = dot(wi, wi);
+      if (!shadow_blocked(s, x, y)) {
+        st.shadow_to = y;
+        st.nee_a = hg_phase(dot(w, wi) * (1.0f / sqrtf(d2)), s.g);
+        st.nee_b = d2;
+        st.pending = kShadowCollision;
+        st.alive = true;
+        return;
+      }
+    }
+    after_collision(s, st);
+    return;
+  }
+  // The ray reached the surface or the sky, its weight already in st.beta.
+  const uint32_t bounce = st.bounce;
+  st.bounce = bounce + 1;
+  if (surface == 0) {
+    st.radiance += st.beta * s.sky;
+    return;
+  }
+  const Vec3 x = ray.o + ray.d * t_surface;
+  if (surface == 1) {
+    const Vec3 n(0.0f, ray.o.y > s.ground_y ? 1.0f : -1.0f, 0.0f);
+    st.after = n;
+    st.shadow_from = x + n * kRayEpsilon;
+    // Direct light through the cloud, from the shadow ray traced next.
+    const Vec3 y = sample_light(s, st.rng);
+    const Vec3 wi = y - x;
+    const float d2 = dot(wi, wi);
+    const float cos_l = dot(n, wi) * (1.0f / sqrtf(d2));
+    if (cos_l > 0.0f) {
+      if (!shadow_blocked(s, st.shadow_from, y)) {
+        st.shadow_to = y;
+        st.nee_a = cos_l;
+        st.nee_b = kPi * d2;
+        st.pending = kShadowGround;
+        st.alive = true;
+        return;
+      }
+    }
+  }
+  after_surface(s, st, surface, x, bounce);
+}
+
+// One bounce of the opacity model: the cloud in front of the nearest surface, then the surface
+// (direct light and the next direction) or the sky; for the physical medium, one traversal
+// (physical_path_step). Clears st.alive when the path ends.
+template <CloudModel M, bool G>
+OC_HD inline void path_step_for(const RenderParams& p, PathState& st) {
+  if constexpr (M == CloudModel::Physical) {
+    physical_path_step<G>(p, st);
+  } else {
+    const Scene& s = p.scene;
+    const float inf = oc_inf();
+    const Ray ray = st.ray;
+    const uint32_t bounce = st.bounce;
+    st.alive = false;
+    // Nearest surface.
+    float t_surface = inf;
+    int surface = 0;  // 0 none, 1 ground, 2 sphere
+    if (s.ground && ray.d.y != 0.0f) {
+      const float t = (s.ground_y - ray.o.y) / ray.d.y;
+      if (t > kRayEpsilon) {
+        t_surface = t;
+        surface = 1;
+      }
+    }
+    if (s.sphere) {
+      const float t = hit_sphere(s, ray, kRayEpsilon, t_surface);
+      if (t > 0.0f) {
+        t_surface = t;
+        surface = 2;
+      }
+    }
+    // The cloud in front of it.
+    CompositeVisitorFor<G> cv{&p, &st.rng};
+    traverse(p.tree, ray, 0.0f, t_surface, cv);
+    st.radiance += st.beta * cv.radiance;
+    if (cv.absorbed) return;
+    st.beta *= cv.transmittance;
+    st.bounce = bounce + 1;
+    if (surface == 0) {
+      st.radiance += st.beta * s.sky;
+      return;
+    }
+    const Vec3 x = ray.o + ray.d * t_surface;
+    if (surface == 1) {
+      const Vec3 n(0.0f, ray.o.y > s.ground_y ? 1.0f : -1.0f, 0.0f);
+      st.after = n;
+      st.shadow_from = x + n * kRayEpsilon;
+      // Direct light through the cloud.
+      const Vec3 y = sample_light(s, st.rng);
+      const Vec3 wi = y - x;
+      const float d2 = dot(wi, wi);
+      const float cos_l = dot(n, wi) * (1.0f / sqrtf(d2));
+      if (cos_l > 0.0f) {
+        const float tr = shadow_transmittance_for<M, G>(p, st.shadow_from, y, ~0u, 0.0f, &st.rng);
+        st.radiance += st.beta * s.ground_albedo * s.light_intensity * (tr * cos_l / (kPi * d2));
+      }
+    }
+    after_surface(s, st, surface, x, bounce);
+  }
 }
 
 template <bool G>
@@ -462,7 +591,7 @@ OC_HD OC_INLINE Vec3 render_aov(const RenderParams& p, const Ray& ray) {
     OpticalDepthVisitor v{RayChords(p.tree.header, ray), leaf_extinction<true>(p), 0.0, oc_inf(),
                           depth ? oc_inf() : 110.0};
     traverse(p.tree, ray, 0.0f, oc_inf(), v);
-    return Vec3(depth ? float(v.tau) : transmittance_of(v.tau));
+    return Vec3(depth ? float(v.walk.tau) : transmittance_of(v.walk.tau));
   }
   TransmittanceVisitor v{1.0f - p.scene.alpha, 0.0f, ~0u, p.density};
   traverse(p.tree, ray, 0.0f, oc_inf(), v);

@@ -229,8 +229,19 @@ OC_HD OC_INLINE float transmittance_of(double tau) {
   return tau < 104.0 ? float(exp(-tau)) : 0.0f;
 }
 
-// Optical depth along [tmin, tmax] of a ray; stops once it passes tau_stop (where exp(-tau) has
-// no float value left, or the transmittance threshold).
+// The optical depth of a leaf along its chord [t_in, t_out] (t_out > t_in) of the ray.
+OC_HD OC_INLINE double chord_optical_depth(const RayChords& chords, const LeafExtinction& sigma,
+                                           uint32_t leaf, const uint32_t* cell, double t_in,
+                                           double t_out) {
+  if (sigma.corners)
+    return double(sigma.sigma_t) * (t_out - t_in) * chords.length *
+           trilinear_chord(chords, cell, sigma.corners + 8 * size_t(leaf), t_in, t_out)
+               .integral(1.0);
+  return sigma(leaf) * (t_out - t_in) * chords.length;
+}
+
+// The state of an optical-depth walk (OpticalDepthVisitor, MediumVisitor): tau so far, and the
+// shadow rays' Russian roulette.
 //
 // Russian roulette (roulette_tau > 0, a shadow ray's transmittance): the estimate is
 // exp(-tau) / P, P the product of the survival probabilities so far, tracked as paid = -ln P.
@@ -239,26 +250,18 @@ OC_HD OC_INLINE float transmittance_of(double tau) {
 // estimate is exp(-roulette_tau) again; a ray that does not survive reports 0. Each round keeps
 // the expectation (p * estimate / p), so the transmittance is unbiased; a ray deep in a thick
 // cloud stops after about one more unit of optical depth instead of walking to the light.
-struct OpticalDepthVisitor {
-  RayChords chords;
-  LeafExtinction sigma;
-  double tmin, tmax, tau_stop;
+struct DepthWalk {
+  double tau_stop;
   double tau = 0.0;
   double roulette_tau = 0.0;  // 0: no roulette
   Rng roulette{0};            // its own stream (the path's draws stay as they are)
   double paid = 0.0;          // -ln of the survival probability so far
   bool killed = false;        // lost a round: the estimate is 0
-  OC_HD bool operator()(uint32_t leaf, float, float, const uint32_t* cell) {
-    double t_in, t_out;
-    chords.interval(cell, tmin, tmax, t_in, t_out);
-    if (t_out > t_in) {
-      if (sigma.corners)
-        tau += double(sigma.sigma_t) * (t_out - t_in) * chords.length *
-               trilinear_chord(chords, cell, sigma.corners + 8 * size_t(leaf), t_in, t_out)
-                   .integral(1.0);
-      else
-        tau += sigma(leaf) * (t_out - t_in) * chords.length;
-    }
+  // One leaf (its chord [t_in, t_out], empty when t_out <= t_in); false: the walk stops.
+  OC_HD OC_HOST_INLINE inline bool leaf(const RayChords& chords, const LeafExtinction& sigma,
+                                        uint32_t index, const uint32_t* cell, double t_in,
+                                        double t_out) {
+    if (t_out > t_in) tau += chord_optical_depth(chords, sigma, index, cell, t_in, t_out);
     if (roulette_tau > 0.0) {
       const double excess = tau - paid - roulette_tau;
       if (excess > 0.0) {
@@ -277,21 +280,21 @@ struct OpticalDepthVisitor {
   }
 };
 
-// Free flight: walks the leaves accumulating optical depth until it reaches `target`; the
-// collision's t is then found inside that leaf by inverting the linear optical depth there.
-struct FreeFlightVisitor {
-  RayChords chords;
-  LeafExtinction sigma;
-  double tmin, tmax, target;
+// The state of a free flight (FreeFlightVisitor, MediumVisitor): optical depth accumulated until
+// it reaches `target`; the collision's t is then found inside that leaf by inverting the optical
+// depth there (linear in t, or the cubic's integral for a linear volume).
+struct FlightWalk {
+  double target;
   double tau = 0.0;
   double t_hit = -1.0;  // the collision (>= 0), or -1: the ray left [tmin, tmax] first
-  OC_HD bool operator()(uint32_t leaf, float, float, const uint32_t* cell) {
-    double t_in, t_out;
-    chords.interval(cell, tmin, tmax, t_in, t_out);
+  // One leaf (its chord [t_in, t_out]); false: the collision is in it.
+  OC_HD OC_HOST_INLINE inline bool leaf(const RayChords& chords, const LeafExtinction& sigma,
+                                        uint32_t index, const uint32_t* cell, double t_in,
+                                        double t_out) {
     if (!(t_out > t_in)) return true;
     if (sigma.corners) {  // a linear volume: invert the cubic's integral inside the leaf
       const ChordCubic f =
-          trilinear_chord(chords, cell, sigma.corners + 8 * size_t(leaf), t_in, t_out);
+          trilinear_chord(chords, cell, sigma.corners + 8 * size_t(index), t_in, t_out);
       const double k = double(sigma.sigma_t) * (t_out - t_in) * chords.length;
       const double dtau = k * f.integral(1.0);
       if (tau + dtau < target || !(dtau > 0.0)) {
@@ -301,7 +304,7 @@ struct FreeFlightVisitor {
       t_hit = dmin_nn(dmax_nn(t_in + f.solve((target - tau) / k) * (t_out - t_in), t_in), t_out);
       return false;
     }
-    const double rate = sigma(leaf) * chords.length;  // optical depth per unit of t
+    const double rate = sigma(index) * chords.length;  // optical depth per unit of t
     const double dtau = rate * (t_out - t_in);
     if (tau + dtau < target || !(rate > 0.0)) {  // an empty leaf (coverage 0) never collides
       tau += dtau;
@@ -310,6 +313,54 @@ struct FreeFlightVisitor {
     const double t = t_in + (target - tau) / rate;
     t_hit = dmin_nn(dmax_nn(t, t_in), t_out);
     return false;
+  }
+};
+
+// Optical depth along [tmin, tmax] of a ray; stops once it passes tau_stop (where exp(-tau) has
+// no float value left, or the transmittance threshold), with the roulette of DepthWalk when
+// roulette_tau > 0.
+struct OpticalDepthVisitor {
+  RayChords chords;
+  LeafExtinction sigma;
+  double tmin, tmax;
+  DepthWalk walk;
+  OC_HD OC_HOST_INLINE inline bool operator()(uint32_t leaf, float, float, const uint32_t* cell) {
+    double t_in, t_out;
+    chords.interval(cell, tmin, tmax, t_in, t_out);
+    return walk.leaf(chords, sigma, leaf, cell, t_in, t_out);
+  }
+  OC_HD double tau() const { return walk.tau; }
+  OC_HD float transmittance() const { return walk.transmittance(); }
+};
+
+// Free flight along [tmin, tmax] (FlightWalk).
+struct FreeFlightVisitor {
+  RayChords chords;
+  LeafExtinction sigma;
+  double tmin, tmax;
+  FlightWalk walk;
+  OC_HD bool operator()(uint32_t leaf, float, float, const uint32_t* cell) {
+    double t_in, t_out;
+    chords.interval(cell, tmin, tmax, t_in, t_out);
+    return walk.leaf(chords, sigma, leaf, cell, t_in, t_out);
+  }
+};
+
+// A free flight or an optical-depth walk, chosen per ray: the physical path's free flights and
+// shadow rays go through one traversal call site (render/integrator.h, path_step_for), so that
+// the lanes of a warp tracing either step through the same loop together (issue 20).
+struct MediumVisitor {
+  RayChords chords;
+  LeafExtinction sigma;
+  double tmin, tmax;
+  bool flight;  // true: flight (FlightWalk), false: depth (DepthWalk)
+  FlightWalk flight_walk;
+  DepthWalk depth_walk;
+  OC_HD OC_HOST_INLINE inline bool operator()(uint32_t leaf, float, float, const uint32_t* cell) {
+    double t_in, t_out;
+    chords.interval(cell, tmin, tmax, t_in, t_out);
+    return flight ? flight_walk.leaf(chords, sigma, leaf, cell, t_in, t_out)
+                  : depth_walk.leaf(chords, sigma, leaf, cell, t_in, t_out);
   }
 };
 

@@ -81,8 +81,10 @@ struct Scene {
   // Shadow rays through the physical medium play Russian roulette once their optical depth, less
   // what earlier rounds paid for, passes this (render/medium.h: survival exp(-excess), the
   // survivor's weight raised to match, so the expectation is exact); 0 = off, every shadow ray
-  // walks to the light.
-  float shadow_roulette = 4.0f;
+  // walks to the light. Default 1: on the CPU the bundled cloud reaches the same error 1.18x
+  // sooner than at 4 (and the baked smoke 1.10x), the extra noise a sample about 3%
+  // (BENCHMARKS.md, session 16).
+  float shadow_roulette = 1.0f;
   // Radiance the physical medium emits where it absorbs (its emission per unit length is
   // sigma_a * emission, sigma_a = sigma_t (1 - albedo)): a glowing cloud; 0, the default, none.
   Vec3 emission{0.0f, 0.0f, 0.0f};

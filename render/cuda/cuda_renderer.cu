@@ -10,6 +10,7 @@
 #include "octree/cuda/cuda_exec.cuh"
 #include "render/backend_renderer.h"
 #include "render/cuda/cuda_renderer.h"
+#include "render/cuda/regenerate.cuh"
 #include "render/cuda/wavefront.cuh"
 #include "render/pixel_tiles.h"
 
@@ -26,11 +27,30 @@ int block_size() {
   return 64;
 }
 
-// Megakernel (default) or a wavefront with stream compaction (docs/method.md, section 4):
-// OC_CUDA_DESIGN.
-bool wavefront_design() {
+// How a beauty pass runs (docs/method.md, section 4), OC_CUDA_DESIGN: the megakernel (one pixel
+// a thread), a wavefront with stream compaction, or persistent threads that regenerate finished
+// paths (render/cuda/regenerate.cuh). Unset: regenerating paths for the physical medium, the
+// megakernel for the opacity model (each the faster on an H100, BENCHMARKS.md).
+enum class PassDesign { Auto, Megakernel, Wavefront, Regenerate };
+PassDesign pass_design() {
   const char* e = std::getenv("OC_CUDA_DESIGN");
-  return e && std::string(e) == "wavefront";
+  const std::string d = e ? e : "";
+  if (d == "megakernel") return PassDesign::Megakernel;
+  if (d == "wavefront") return PassDesign::Wavefront;
+  if (d == "regenerate") return PassDesign::Regenerate;
+  return PassDesign::Auto;
+}
+
+// The regenerating kernels' register cap, OC_CUDA_REGEN_REGS (one of kRegenRegCaps), else 128:
+// the bundled cloud at 1920x1080 on an H100, 156.1 M samples/s at 128 against 150.3 at 96,
+// 145.1 at 80 and 140.9 at 64 (the megakernel at its 64: 139.5; BENCHMARKS.md, session 16).
+int regen_regs() {
+  if (const char* e = std::getenv("OC_CUDA_REGEN_REGS")) {
+    const int r = std::atoi(e);
+    for (int c : kRegenRegCaps)
+      if (r == c) return r;
+  }
+  return 128;
 }
 
 // OC_CUDA_PIXELS=rows: the render kernels take pixels in rows (the order before 8 x 4 tiles).
@@ -69,7 +89,7 @@ class CudaDevice : public CudaExec {
   using CudaExec::upload;
 
   explicit CudaDevice(int device)
-      : CudaExec(renderer_stream(device), block_size()), wavefront_(wavefront_design()) {
+      : CudaExec(renderer_stream(device), block_size()), design_(pass_design()) {
     cudaDeviceProp prop{};
     CUDA_CHECK(cudaGetDeviceProperties(&prop, device));
     name_ = prop.name;
@@ -134,20 +154,30 @@ class CudaDevice : public CudaExec {
     if (b.size()) CUDA_CHECK(cudaMemsetAsync(b.get(), 0, b.size() * sizeof(T), stream_));
   }
 
-  // The wavefront design variant (OC_CUDA_DESIGN=wavefront) renders beauty passes its own way;
-  // the megakernel loops a pass's samples inside each thread (the common path of
+  // Regenerating paths (the physical medium's default, or OC_CUDA_DESIGN=regenerate) and the
+  // wavefront design variant (OC_CUDA_DESIGN=wavefront) render beauty passes their own way; the
+  // megakernel loops a pass's samples inside each thread (the common path of
   // backend_renderer.h). Sessions 6-11 launched one sample per pixel per launch instead, after
   // looped samples were measured to differ from fresh threads in 1 sample of 120; on the H100
   // (2026-12-22) GpuRender.LoopedSamplesEqualFreshThreads finds 0 differences in all six
   // code-generation variants, so that fork is gone.
   bool custom_pass(const RenderParams& p, const FilmView& film, uint32_t first, uint32_t spp) {
-    if (!wavefront_ || p.aov != Aov::Beauty) return false;
-    wave_.render(p, film, first, spp, block_, stream_);
+    if (p.aov != Aov::Beauty) return false;
+    if (design_ == PassDesign::Wavefront) {
+      wave_.render(p, film, first, spp, block_, stream_);
+      return true;
+    }
+    const bool regen = design_ == PassDesign::Regenerate ||
+                       (design_ == PassDesign::Auto && p.scene.model == CloudModel::Physical);
+    if (!regen) return false;
+    regen_.render(p, film, first, spp, block_, regen_regs_, stream_);
     return true;
   }
 
  private:
-  bool wavefront_;
+  PassDesign design_;
+  int regen_regs_ = regen_regs();
+  RegeneratingPaths regen_;
   bool rows_ = row_pixel_order();
   std::string name_;
   CudaEvent start_, stop_;

@@ -17,10 +17,14 @@
 #      against itself with row-order pixels and against the base build of step 7
 #   f. oc_figures --figure8 --throughput (the report's figure 8 and the 1 spp passes; a reference
 #      of FIG8_REF_SPP, default 4096, spp: enough for the times, the relMSE column is the CPU's)
-#   r. the bundled cloud at 1920x1080 with the shadow rays' Russian roulette off and on (the
-#      roulette's own gain, same binary, same card)
+#   r. the bundled cloud at 1920x1080 at each shadow-ray roulette bound of ROULETTE_BOUNDS
+#      (default "0 4": off and the old default; the roulette's own gain, same binary, same card)
 #   v. a volume model: the baked smoke (carry assets/smoke-0012.vdb) at 1920x1080, box and
 #      linear interpolation, alternating, twice each
+#   d. the beauty pass's designs at 1920x1080 (issue 20): the bundled cloud with the megakernel,
+#      regenerating paths at each register cap (OC_CUDA_REGEN_REGS), and the wavefront (8 spp);
+#      the bunny (report model) with the megakernel and regenerating paths; and, where ncu is
+#      there, threads active per warp instruction of both designs on the cloud (640x360, 1 spp)
 #   q. (instead of 1) the quick check: the GPU suite and one memcheck and racecheck render
 #   here:  scripts/device/stage.sh build
 #   there: scripts/device/gpu-proof.sh [BIN_DIR, default .device] [STEPS, default 1234]
@@ -134,13 +138,17 @@ case $steps in *f*)
   ;;
 esac
 case $steps in *r*)
-  python3 -c "import json,sys; d=json.load(open(sys.argv[1])); d['cloud']['shadow_roulette']=0.0; json.dump(d, open(sys.argv[2],'w'))" \
-    assets/scenes/bunny-cloud.json assets/scenes/bunny-cloud-no-roulette.json
-  for v in bunny-cloud-no-roulette bunny-cloud; do
-    run_step "$v-1080p-r" 120 "$bin/octocloud" render --backend cuda --scene "assets/scenes/$v.json" \
-      --size 1920x1080 --spp 64 --out "$logs/$v-1080p-r.png" --stats "$logs/$v-1080p-r.json"
+  # The shadow rays' Russian roulette bound (optical depth; 0: off) on the bundled cloud.
+  for bound in ${ROULETTE_BOUNDS:-0 4}; do
+    python3 -c "import json,sys; d=json.load(open(sys.argv[1])); d['cloud']['shadow_roulette']=float(sys.argv[3]); json.dump(d, open(sys.argv[2],'w'))" \
+      assets/scenes/bunny-cloud.json assets/scenes/bunny-cloud-rr.json "$bound"
+    run_step "bunny-cloud-rr$bound-1080p" 120 "$bin/octocloud" render --backend cuda --scene assets/scenes/bunny-cloud-rr.json \
+      --size 1920x1080 --spp 64 --out "$logs/bunny-cloud-rr$bound-1080p.png" --stats "$logs/bunny-cloud-rr$bound-1080p-r.json"
   done
-  rm -f assets/scenes/bunny-cloud-no-roulette.json
+  rm -f assets/scenes/bunny-cloud-rr.json
+  for f in "$logs"/*-1080p-r.json; do
+    python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(f\"{sys.argv[1].rsplit('/',1)[-1]}: {d['samples_per_second']/1e6:.2f} M samples/s, {d['render_seconds']:.3f} s for {d['spp']} spp, est. relMSE {d.get('relmse_estimate')}\")" "$f"
+  done | tee "$logs/roulette.txt"
   ;;
 esac
 case $steps in *9*)
@@ -160,6 +168,43 @@ case $steps in *9*)
   for f in "$logs"/*-1080p*.json; do
     python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(f\"{sys.argv[1].rsplit('/',1)[-1]}: {d['samples_per_second']/1e6:.2f} M samples/s, {d['render_seconds']:.3f} s for {d['spp']} spp\")" "$f"
   done | tee "$logs/throughput.txt"
+  ;;
+esac
+case $steps in *d*)
+  design_render() {  # design_render NAME SCENE SPP ENV...
+    local name=$1 scene=$2 spp=$3
+    shift 3
+    run_step "design-$name" 120 env "$@" "$bin/octocloud" render --backend cuda --scene "assets/scenes/$scene.json" \
+      --size 1920x1080 --spp "$spp" --out "$logs/design-$name.png" --stats "$logs/design-$name.json"
+  }
+  for round in 1 2; do
+    design_render "cloud-megakernel-$round" bunny-cloud 64 OC_CUDA_DESIGN=megakernel
+    for regs in 64 80 96 128; do
+      design_render "cloud-regen$regs-$round" bunny-cloud 64 OC_CUDA_DESIGN=regenerate OC_CUDA_REGEN_REGS=$regs
+    done
+  done
+  design_render cloud-wavefront bunny-cloud 8 OC_CUDA_DESIGN=wavefront
+  for round in 1 2; do
+    design_render "bunny-megakernel-$round" bunny 64 OC_CUDA_DESIGN=megakernel
+    design_render "bunny-regen64-$round" bunny 64 OC_CUDA_DESIGN=regenerate
+  done
+  for f in "$logs"/design-*.json; do
+    python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(f\"{sys.argv[1].rsplit('/',1)[-1]}: {d['samples_per_second']/1e6:.2f} M samples/s, {d['render_seconds']:.3f} s for {d['spp']} spp\")" "$f"
+  done | tee "$logs/designs.txt"
+  [ -x "$bin/oc_image_diff" ] && for r in regen64-1 regen128-1; do
+    "$bin/oc_image_diff" "$logs/design-cloud-megakernel-1.png" "$logs/design-cloud-$r.png" 2>&1 | sed "s/^/$r: /"
+  done | tee -a "$logs/designs.txt"
+  ncu=$(command -v ncu || ls /usr/local/cuda/bin/ncu /opt/nvidia/nsight-compute/*/ncu 2>/dev/null | head -n 1)
+  if [ -n "$ncu" ]; then
+    for design in megakernel regenerate; do
+      run_step "ncu-$design" 120 env OC_CUDA_DESIGN=$design "$ncu" --launch-skip 0 --launch-count 1 \
+        --kernel-name-base demangled --kernel-name "regex:RenderPassKernel|regenerating_pass" --section LaunchStats --section Occupancy \
+        --section SchedulerStats --section WarpStateStats \
+        --metrics smsp__inst_executed.sum,smsp__thread_inst_executed.sum,smsp__thread_inst_executed_per_inst_executed.ratio \
+        "$bin/octocloud" render --backend cuda --scene assets/scenes/bunny-cloud.json --size 640x360 --spp 1 \
+        --out "$logs/ncu-$design.png"
+    done
+  fi
   ;;
 esac
 case $steps in *v*)

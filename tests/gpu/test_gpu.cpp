@@ -541,5 +541,69 @@ TEST(GpuRender, WavefrontDesignComputesTheSameImage) {
   EXPECT_LT(e, 1e-8) << "wavefront vs megakernel relMSE " << e;
 }
 
+// Issue 20: persistent threads that regenerate finished paths (render/cuda/regenerate.cuh) give
+// the megakernel's film to the bit: the physical medium (uniform, coverage, a volume model's
+// densities), the opacity model, passes of several samples after earlier ones (the sample index
+// carried on), a band of rows (the film's pixel offset), and every register cap the build has.
+TEST(GpuRender, RegeneratingPathsEqualTheMegakernel) {
+  REQUIRE_GPU();
+  struct Case {
+    std::string name;
+    RenderJob job;
+    Octree tree;
+  };
+  std::vector<Case> cases;
+  for (Density d : {Density::Uniform, Density::Coverage}) {
+    RenderJob job = physical_job(Aov::Beauty, d);
+    cases.push_back({"physical density " + std::to_string(int(d)), job,
+                     build_octree(load_mesh(job.model), job.build)});
+  }
+  {
+    RenderJob job = physical_job(Aov::Beauty, Density::Uniform);
+    job.scene.sphere = false;
+    job.frame.row_begin = 17;  // a band of rows: film pixel p is image pixel p + 17 w
+    job.frame.rows = 30;
+    BuildOptions o;
+    const Mesh ball = volume_ball();
+    o.resolution_from_grid = true;
+    o.resolution = grid_frame(ball, 0.0, false).voxel_world;
+    cases.push_back({"physical volume, band", job, build_octree(ball, o)});
+  }
+  {
+    RenderJob job = small_job(Aov::Beauty, LightEstimator::ShadowRays, true);
+    cases.push_back({"opacity model", job, build_octree(load_mesh(job.model), job.build)});
+  }
+  for (const Case& c : cases) {
+    std::vector<float> mega, regen;
+    setenv("OC_CUDA_DESIGN", "megakernel", 1);
+    {
+      auto g = make_cuda_renderer();
+      g->set_octree(c.tree);
+      g->set_frame(c.job.scene, c.job.camera, c.job.frame);
+      g->render_pass(1);
+      g->render_pass(3);
+      g->film().read_mean(mega);
+    }
+    setenv("OC_CUDA_DESIGN", "regenerate", 1);
+    for (const char* regs : {"64", "80", "96", "128"}) {
+      setenv("OC_CUDA_REGEN_REGS", regs, 1);
+      auto g = make_cuda_renderer();
+      g->set_octree(c.tree);
+      g->set_frame(c.job.scene, c.job.camera, c.job.frame);
+      g->render_pass(1);
+      g->render_pass(3);
+      g->film().read_mean(regen);
+      ASSERT_EQ(regen.size(), mega.size()) << c.name;
+      size_t differ = 0;
+      for (size_t i = 0; i < mega.size(); ++i) differ += regen[i] != mega[i];
+      EXPECT_EQ(differ, 0u) << c.name << ", " << regs << " registers: " << differ << " of "
+                            << mega.size() << " values differ";
+      EXPECT_GT(*std::max_element(regen.begin(), regen.end()), 0.0f) << c.name;
+    }
+    unsetenv("OC_CUDA_REGEN_REGS");
+  }
+  unsetenv("OC_CUDA_DESIGN");
+}
+
 }  // namespace
 }  // namespace oc

@@ -491,11 +491,11 @@ TEST(PhysicalMedium, FreeFlightThroughAnEmptyLeaf) {
                         0.0};
     traverse(one.tree.view(), ray, 0.0f, INFINITY, v);
     if (q == 0) {
-      EXPECT_EQ(v.t_hit, -1.0);
+      EXPECT_EQ(v.walk.t_hit, -1.0);
     } else {
       Vec3d lo, hi;
       one.tree.leaf_box(0, lo, hi);
-      EXPECT_DOUBLE_EQ(v.t_hit, lo.x + 3.0);
+      EXPECT_DOUBLE_EQ(v.walk.t_hit, lo.x + 3.0);
     }
   }
 }

@@ -296,7 +296,7 @@ double optical_depth(const Octree& t, float sigma_t, const TestRay& r, double t1
                 Vec3(float(r.d[0]), float(r.d[1]), float(r.d[2]))};
   OpticalDepthVisitor v{RayChords(t.header, ray), linear_extinction(t, sigma_t), 0.0, t1, 1e300};
   traverse(t.view(), ray, 0.0f, 1.0f, v);
-  return v.tau;
+  return v.walk.tau;
 }
 
 TEST(LinearVolume, OpticalDepthIsTheTrilinearFieldsIntegral) {
@@ -353,9 +353,9 @@ TEST(LinearVolume, FreeFlightStopsAtTheTargetOpticalDepth) {
       const double y = frac * total;
       FreeFlightVisitor v{RayChords(t.header, ray), linear_extinction(t, sigma_t), 0.0, 1.0, y};
       traverse(t.view(), ray, 0.0f, 1.0f, v);
-      ASSERT_GE(v.t_hit, 0.0) << "frac " << frac;
-      ASSERT_LE(v.t_hit, 1.0);
-      const double reached = double(sigma_t) * field.integral(r.o, r.d, 0.0, v.t_hit);
+      ASSERT_GE(v.walk.t_hit, 0.0) << "frac " << frac;
+      ASSERT_LE(v.walk.t_hit, 1.0);
+      const double reached = double(sigma_t) * field.integral(r.o, r.d, 0.0, v.walk.t_hit);
       ASSERT_NEAR(reached, y, kFloatPlanes * std::max(1.0, total)) << "frac " << frac;
       ++flights;
     }
@@ -363,7 +363,7 @@ TEST(LinearVolume, FreeFlightStopsAtTheTargetOpticalDepth) {
     FreeFlightVisitor past{RayChords(t.header, ray), linear_extinction(t, sigma_t), 0.0, 1.0,
                            total * 1.0001 + 1e-9};
     traverse(t.view(), ray, 0.0f, 1.0f, past);
-    EXPECT_EQ(past.t_hit, -1.0);
+    EXPECT_EQ(past.walk.t_hit, -1.0);
   }
   EXPECT_GT(flights, 500);
 }
