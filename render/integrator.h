@@ -417,6 +417,8 @@ OC_HD inline void physical_path_step(const RenderParams& p, PathState& st) {
                   flight,
                   FlightWalk{0.0},
                   DepthWalk{tau_cutoff(s.threshold)}};
+  // The walks' draws are set after the aggregate (nvcc 13.0's front end crashed on a conditional
+  // of two class prvalues inside it).
   if (flight) v.flight_walk.target = sample_optical_depth(st.rng);
   if (pending != kShadowNone) v.depth_walk = shadow_walk(s, &st.rng);
   traverse<Ray, MediumVisitor, kOutlinePhysicalSetup>(p.tree, ray, 0.0f, t_surface, v);

@@ -280,7 +280,7 @@ struct DepthWalk {
   }
 };
 
-// The state of a free flight (FreeFlightVisitor, MediumVisitor): optical depth accumulated until
+// The state of a free flight (MediumVisitor with flight set): optical depth accumulated until
 // it reaches `target`; the collision's t is then found inside that leaf by inverting the optical
 // depth there (linear in t, or the cubic's integral for a linear volume).
 struct FlightWalk {
@@ -329,21 +329,7 @@ struct OpticalDepthVisitor {
     chords.interval(cell, tmin, tmax, t_in, t_out);
     return walk.leaf(chords, sigma, leaf, cell, t_in, t_out);
   }
-  OC_HD double tau() const { return walk.tau; }
   OC_HD float transmittance() const { return walk.transmittance(); }
-};
-
-// Free flight along [tmin, tmax] (FlightWalk).
-struct FreeFlightVisitor {
-  RayChords chords;
-  LeafExtinction sigma;
-  double tmin, tmax;
-  FlightWalk walk;
-  OC_HD bool operator()(uint32_t leaf, float, float, const uint32_t* cell) {
-    double t_in, t_out;
-    chords.interval(cell, tmin, tmax, t_in, t_out);
-    return walk.leaf(chords, sigma, leaf, cell, t_in, t_out);
-  }
 };
 
 // A free flight or an optical-depth walk, chosen per ray: the physical path's free flights and

@@ -573,26 +573,23 @@ TEST(GpuRender, RegeneratingPathsEqualTheMegakernel) {
     RenderJob job = small_job(Aov::Beauty, LightEstimator::ShadowRays, true);
     cases.push_back({"opacity model", job, build_octree(load_mesh(job.model), job.build)});
   }
+  // A pass of 1 sample, then one of 3, by a renderer made under the environment set now.
+  auto render = [](const Case& c, std::vector<float>& mean) {
+    auto g = make_cuda_renderer();
+    g->set_octree(c.tree);
+    g->set_frame(c.job.scene, c.job.camera, c.job.frame);
+    g->render_pass(1);
+    g->render_pass(3);
+    g->film().read_mean(mean);
+  };
   for (const Case& c : cases) {
     std::vector<float> mega, regen;
     setenv("OC_CUDA_DESIGN", "megakernel", 1);
-    {
-      auto g = make_cuda_renderer();
-      g->set_octree(c.tree);
-      g->set_frame(c.job.scene, c.job.camera, c.job.frame);
-      g->render_pass(1);
-      g->render_pass(3);
-      g->film().read_mean(mega);
-    }
+    render(c, mega);
     setenv("OC_CUDA_DESIGN", "regenerate", 1);
     for (const char* regs : {"64", "80", "96", "128"}) {
       setenv("OC_CUDA_REGEN_REGS", regs, 1);
-      auto g = make_cuda_renderer();
-      g->set_octree(c.tree);
-      g->set_frame(c.job.scene, c.job.camera, c.job.frame);
-      g->render_pass(1);
-      g->render_pass(3);
-      g->film().read_mean(regen);
+      render(c, regen);
       ASSERT_EQ(regen.size(), mega.size()) << c.name;
       size_t differ = 0;
       for (size_t i = 0; i < mega.size(); ++i) differ += regen[i] != mega[i];

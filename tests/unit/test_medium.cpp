@@ -487,15 +487,20 @@ TEST(PhysicalMedium, FreeFlightThroughAnEmptyLeaf) {
   const Ray ray{Vec3(-3.0f, 0.01f, 0.02f), Vec3(1.0f, 0.0f, 0.0f)};
   for (uint8_t q : {uint8_t(0), uint8_t(255)}) {
     const uint8_t cov[1] = {q};
-    FreeFlightVisitor v{RayChords(one.tree.header, ray), LeafExtinction{5.0f, cov}, 0.0, INFINITY,
-                        0.0};
+    MediumVisitor v{RayChords(one.tree.header, ray),
+                    LeafExtinction{5.0f, cov},
+                    0.0,
+                    INFINITY,
+                    true,
+                    FlightWalk{0.0},
+                    DepthWalk{0.0}};  // a free flight
     traverse(one.tree.view(), ray, 0.0f, INFINITY, v);
     if (q == 0) {
-      EXPECT_EQ(v.walk.t_hit, -1.0);
+      EXPECT_EQ(v.flight_walk.t_hit, -1.0);
     } else {
       Vec3d lo, hi;
       one.tree.leaf_box(0, lo, hi);
-      EXPECT_DOUBLE_EQ(v.walk.t_hit, lo.x + 3.0);
+      EXPECT_DOUBLE_EQ(v.flight_walk.t_hit, lo.x + 3.0);
     }
   }
 }

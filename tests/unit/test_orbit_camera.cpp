@@ -214,12 +214,6 @@ TEST(OrbitCamera, HalfTheImageWidthIsNinetyDegrees) {
   EXPECT_TRUE(std::isfinite(orbit_radians_per_unit(0.0)));
 }
 
-}  // namespace
-}  // namespace oc
-
-namespace oc {
-namespace {
-
 Camera light_view() {
   Camera c;
   c.eye = Vec3(0.3f, 0.4f, 2.2f);

@@ -351,19 +351,30 @@ TEST(LinearVolume, FreeFlightStopsAtTheTargetOpticalDepth) {
                   Vec3(float(r.d[0]), float(r.d[1]), float(r.d[2]))};
     for (double frac : {1e-6, 0.1, 0.5, 0.9, 0.999999}) {
       const double y = frac * total;
-      FreeFlightVisitor v{RayChords(t.header, ray), linear_extinction(t, sigma_t), 0.0, 1.0, y};
+      MediumVisitor v{RayChords(t.header, ray),
+                      linear_extinction(t, sigma_t),
+                      0.0,
+                      1.0,
+                      true,
+                      FlightWalk{y},
+                      DepthWalk{0.0}};  // a free flight
       traverse(t.view(), ray, 0.0f, 1.0f, v);
-      ASSERT_GE(v.walk.t_hit, 0.0) << "frac " << frac;
-      ASSERT_LE(v.walk.t_hit, 1.0);
-      const double reached = double(sigma_t) * field.integral(r.o, r.d, 0.0, v.walk.t_hit);
+      ASSERT_GE(v.flight_walk.t_hit, 0.0) << "frac " << frac;
+      ASSERT_LE(v.flight_walk.t_hit, 1.0);
+      const double reached = double(sigma_t) * field.integral(r.o, r.d, 0.0, v.flight_walk.t_hit);
       ASSERT_NEAR(reached, y, kFloatPlanes * std::max(1.0, total)) << "frac " << frac;
       ++flights;
     }
     // Past the total: no collision.
-    FreeFlightVisitor past{RayChords(t.header, ray), linear_extinction(t, sigma_t), 0.0, 1.0,
-                           total * 1.0001 + 1e-9};
+    MediumVisitor past{RayChords(t.header, ray),
+                       linear_extinction(t, sigma_t),
+                       0.0,
+                       1.0,
+                       true,
+                       FlightWalk{total * 1.0001 + 1e-9},
+                       DepthWalk{0.0}};
     traverse(t.view(), ray, 0.0f, 1.0f, past);
-    EXPECT_EQ(past.walk.t_hit, -1.0);
+    EXPECT_EQ(past.flight_walk.t_hit, -1.0);
   }
   EXPECT_GT(flights, 500);
 }
