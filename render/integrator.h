@@ -185,37 +185,51 @@ OC_HD inline float shadow_transmittance(const RenderParams& p, const Vec3& x, co
              : shadow_transmittance_for<CloudModel::OpacityPerLeaf, false>(p, x, y, skip_leaf);
 }
 
-// Front-to-back compositing of voxels lit by the point light (equations 7 and 8).
-template <bool G>
+// Where the opacity model's leaves get their light from: read at run time (RenderParams::
+// light_cache, null: a shadow ray a leaf), or fixed at compile time, so that the light cache's
+// kernels carry none of the registers of the shadow ray nested in each leaf's visit
+// (render/kernels.h picks the kernel by Scene::estimator).
+enum class LeafLight { Runtime, Cache, ShadowRays };
+
+// Front-to-back compositing of voxels lit by the point light (equations 7 and 8), or, with
+// shadow set, only the transmittance of a surface's shadow ray through them (what
+// TransmittanceVisitor gives from the same products): one visitor, so that the opacity model's
+// path traces both through one traversal call site (path_step_for), as the physical medium does.
+template <bool G, LeafLight L = LeafLight::Runtime>
 struct CompositeVisitorFor {
   const RenderParams* p;
   Rng* rng;
+  bool shadow = false;              // a shadow ray: no light gathered, no draws
   Vec3 radiance{0.0f, 0.0f, 0.0f};  // composited colour, before the path throughput
   float transmittance = 1.0f;
   bool absorbed = false;  // stopped by the threshold
   OC_HD bool operator()(uint32_t leaf, float, float, const uint32_t* cell) {
     const Scene& s = p->scene;
-    // Light reaching the voxel's centre: transmittance times fall-off, T / d^2 (equation 8),
-    // from the per-leaf cache or from one shadow ray to a point sampled on the light's sphere.
-    float arrival;
-    if (p->light_cache) {
-      arrival = p->light_cache[leaf];
-    } else {
-      const Vec3 x = leaf_center(p->tree.header, cell);
-      const Vec3 y = sample_light(s, *rng);
-      const Vec3 to_light = y - x;
-      arrival = shadow_transmittance_for<CloudModel::OpacityPerLeaf, G>(*p, x, y, leaf) /
-                dot(to_light, to_light);
+    // What the leaf lets through: 1 - alpha, or a volume model's (1 - alpha)^density.
+    float keep;
+    if constexpr (G)
+      keep = volume_one_minus_alpha(1.0f - s.alpha, p->density[leaf]);
+    else
+      keep = 1.0f - s.alpha;
+    if (!shadow) {
+      // Light reaching the voxel's centre: transmittance times fall-off, T / d^2 (equation 8),
+      // from the per-leaf cache or from one shadow ray to a point sampled on the light's sphere.
+      float arrival;
+      const bool cached =
+          L == LeafLight::Runtime ? p->light_cache != nullptr : L == LeafLight::Cache;
+      if (cached) {
+        arrival = p->light_cache[leaf];
+      } else {
+        const Vec3 x = leaf_center(p->tree.header, cell);
+        const Vec3 y = sample_light(s, *rng);
+        const Vec3 to_light = y - x;
+        arrival = shadow_transmittance_for<CloudModel::OpacityPerLeaf, G>(*p, x, y, leaf) /
+                  dot(to_light, to_light);
+      }
+      const Vec3 c = s.cloud_albedo * s.light_intensity * arrival;
+      radiance += c * (transmittance * (G ? 1.0f - keep : s.alpha));
     }
-    const Vec3 c = s.cloud_albedo * s.light_intensity * arrival;
-    if constexpr (G) {
-      const float keep = volume_one_minus_alpha(1.0f - s.alpha, p->density[leaf]);
-      radiance += c * (transmittance * (1.0f - keep));
-      transmittance *= keep;
-    } else {
-      radiance += c * (transmittance * s.alpha);
-      transmittance *= 1.0f - s.alpha;
-    }
+    transmittance *= keep;
     if (transmittance < s.threshold) {
       transmittance = 0.0f;
       absorbed = true;
@@ -268,8 +282,8 @@ OC_HD OC_INLINE Vec3 sample_cosine(Vec3 n, Rng& rng) {
 // What a physical path does after its pending shadow ray (PathState::pending).
 constexpr uint8_t kShadowNone = 0, kShadowCollision = 1, kShadowGround = 2;
 
-// A path in flight: what one step of the path tracer reads and writes (a bounce of the opacity
-// model; one traversal of the physical medium). The megakernel runs a path's steps in a loop
+// A path in flight: what one step of the path tracer reads and writes (one traversal: a path's
+// ray or its pending shadow ray). The megakernel runs a path's steps in a loop
 // (render_sample), the regenerating kernel the steps of one path after another
 // (render/cuda/regenerate.cuh); the wavefront backend variant stores paths between step kernels
 // and compacts the live ones (render/cuda/wavefront.cuh).
@@ -281,8 +295,8 @@ struct PathState {
   uint32_t bounce;          // surface interactions so far
   uint32_t volume_bounces;  // scattering events in the physical medium so far
   bool alive;
-  // The physical medium only (path_step_for runs one traversal a call): the shadow ray to trace
-  // next, from shadow_from to shadow_to, and what the path does after it (kShadow*).
+  // path_step_for runs one traversal a call: the shadow ray to trace next, from shadow_from to
+  // shadow_to, and what the path does after it (kShadow*; the opacity model's only kShadowGround).
   uint8_t pending = kShadowNone;
   Vec3 shadow_from, shadow_to;
   Vec3 after;  // after a collision: the unit direction w before it; at the ground: the normal
@@ -379,6 +393,71 @@ OC_HD OC_INLINE void after_surface(const Scene& s, PathState& st, int surface, c
   st.alive = true;
 }
 
+// The nearest surface along a path's ray: its t (world t of the ray, infinity if none) and
+// which it is, 0 none, 1 the ground, 2 the sphere.
+OC_HD OC_INLINE int nearest_surface(const Scene& s, const Ray& ray, float& t_surface) {
+  t_surface = oc_inf();
+  int surface = 0;
+  if (s.ground && ray.d.y != 0.0f) {
+    const float t = (s.ground_y - ray.o.y) / ray.d.y;
+    if (t > kRayEpsilon) {
+      t_surface = t;
+      surface = 1;
+    }
+  }
+  if (s.sphere) {
+    const float t = hit_sphere(s, ray, kRayEpsilon, t_surface);
+    if (t > 0.0f) {
+      t_surface = t;
+      surface = 2;
+    }
+  }
+  return surface;
+}
+
+// At the ground hit x of ray: the normal (st.after), the lifted start of what follows
+// (st.shadow_from), and the direct light's sample. Returns true with its shadow ray pending
+// (shadow_to, nee_a = cos / nee_b = pi d^2) where the light is above the ground's lit side and
+// neither the sphere nor the ground blocks it; false: no direct light (after_surface next).
+OC_HD OC_INLINE bool ground_light(const Scene& s, const Ray& ray, const Vec3& x, PathState& st) {
+  const Vec3 n(0.0f, ray.o.y > s.ground_y ? 1.0f : -1.0f, 0.0f);
+  st.after = n;
+  st.shadow_from = x + n * kRayEpsilon;
+  const Vec3 y = sample_light(s, st.rng);
+  const Vec3 wi = y - x;
+  const float d2 = dot(wi, wi);
+  const float cos_l = dot(n, wi) * (1.0f / sqrtf(d2));
+  if (!(cos_l > 0.0f) || shadow_blocked(s, st.shadow_from, y)) return false;
+  st.shadow_to = y;
+  st.nee_a = cos_l;
+  st.nee_b = kPi * d2;
+  st.pending = kShadowGround;
+  return true;
+}
+
+// The ground's direct light once its shadow ray's transmittance tr is known.
+OC_HD OC_INLINE void add_ground_light(const Scene& s, PathState& st, float tr) {
+  st.radiance += st.beta * s.ground_albedo * s.light_intensity * (tr * st.nee_a / st.nee_b);
+}
+
+// The path's ray reached the sky (surface 0) or a surface (1 the ground, 2 the sphere, at world
+// t_surface of ray), its weight already in st.beta: the sky's light, or the surface's direct
+// light and next ray (after_surface, which sets st.alive to go on). Returns true when the ground's
+// shadow ray is pending instead (ground_light): its answer, then after_surface, come next.
+OC_HD OC_INLINE bool reach_surface(const Scene& s, PathState& st, const Ray& ray, int surface,
+                                   float t_surface) {
+  const uint32_t bounce = st.bounce;
+  st.bounce = bounce + 1;
+  if (surface == 0) {
+    st.radiance += st.beta * s.sky;
+    return false;
+  }
+  const Vec3 x = ray.o + ray.d * t_surface;
+  if (surface == 1 && ground_light(s, ray, x, st)) return true;  // direct light through the cloud
+  after_surface(s, st, surface, x, bounce);
+  return false;
+}
+
 template <bool G>
 OC_HD inline void physical_path_step(const RenderParams& p, PathState& st) {
   const Scene& s = p.scene;
@@ -387,6 +466,9 @@ OC_HD inline void physical_path_step(const RenderParams& p, PathState& st) {
   st.pending = kShadowNone;
   // The ray of this step, and its visitor.
   const bool absorb_only = !(max_component(s.cloud_albedo) > 0.0f);  // nothing scatters
+  // (The nearest surface and the surface's step are written out here rather than through
+  // nearest_surface and reach_surface, as the opacity model's path has them: the same values, but
+  // with the helpers this kernel ran 9% slower on an H200, nvcc 13.0; BENCHMARKS.md, session 17.)
   float t_surface = oc_inf();
   int surface = 0;  // 0 none, 1 ground, 2 sphere
   Ray ray = st.ray;
@@ -502,63 +584,55 @@ OC_HD inline void physical_path_step(const RenderParams& p, PathState& st) {
   after_surface(s, st, surface, x, bounce);
 }
 
-// One bounce of the opacity model: the cloud in front of the nearest surface, then the surface
-// (direct light and the next direction) or the sky; for the physical medium, one traversal
-// (physical_path_step). Clears st.alive when the path ends.
-template <CloudModel M, bool G>
+// The opacity model's path, one traversal a call: the cloud in front of the nearest surface
+// (compositing), then the surface's direct light or the sky; a ground hit's shadow ray is traced
+// by the next call, through the same call site (the visitor in shadow mode), so that a warp's
+// lanes in either step through one loop (as the physical medium's, issue 19). The draws and every
+// value are those of a whole bounce in one call. Clears st.alive when the path ends.
+template <bool G, LeafLight L>
+OC_HD inline void opacity_path_step(const RenderParams& p, PathState& st) {
+  const Scene& s = p.scene;
+  const bool shadow = st.pending != kShadowNone;
+  st.alive = false;
+  st.pending = kShadowNone;
+  float t_surface = 1.0f;  // a shadow ray's end
+  int surface = 0;         // 0 none, 1 ground, 2 sphere
+  Ray ray = st.ray;
+  if (shadow)
+    ray = Ray{st.shadow_from, st.shadow_to - st.shadow_from};
+  else
+    surface = nearest_surface(s, ray, t_surface);
+  CompositeVisitorFor<G, L> cv{&p, &st.rng, shadow};
+  traverse(p.tree, ray, 0.0f, t_surface, cv);
+  if (!shadow) {
+    st.radiance += st.beta * cv.radiance;
+    if (cv.absorbed) return;
+    st.beta *= cv.transmittance;
+    // The sky or a surface. The ground's shadow ray: on the GPU by the next call; on the host,
+    // where no warp waits on it, at once (the same values, 1.8% faster on the CPU).
+    if (!reach_surface(s, st, ray, surface, t_surface)) return;
+#if OC_ON_DEVICE
+    st.alive = true;
+    return;
+#else
+    st.pending = kShadowNone;
+    cv = CompositeVisitorFor<G, L>{&p, &st.rng, true};
+    traverse(p.tree, Ray{st.shadow_from, st.shadow_to - st.shadow_from}, 0.0f, 1.0f, cv);
+#endif
+  }
+  // The ground's shadow ray's answer, then the next ray from the ground.
+  add_ground_light(s, st, cv.transmittance);
+  after_surface(s, st, 1, st.shadow_from, st.bounce - 1);
+}
+
+// One traversal of a path of model M (opacity_path_step, physical_path_step; L: the opacity
+// model's leaf light). Clears st.alive when the path ends.
+template <CloudModel M, bool G, LeafLight L = LeafLight::Runtime>
 OC_HD inline void path_step_for(const RenderParams& p, PathState& st) {
   if constexpr (M == CloudModel::Physical) {
     physical_path_step<G>(p, st);
   } else {
-    const Scene& s = p.scene;
-    const float inf = oc_inf();
-    const Ray ray = st.ray;
-    const uint32_t bounce = st.bounce;
-    st.alive = false;
-    // Nearest surface.
-    float t_surface = inf;
-    int surface = 0;  // 0 none, 1 ground, 2 sphere
-    if (s.ground && ray.d.y != 0.0f) {
-      const float t = (s.ground_y - ray.o.y) / ray.d.y;
-      if (t > kRayEpsilon) {
-        t_surface = t;
-        surface = 1;
-      }
-    }
-    if (s.sphere) {
-      const float t = hit_sphere(s, ray, kRayEpsilon, t_surface);
-      if (t > 0.0f) {
-        t_surface = t;
-        surface = 2;
-      }
-    }
-    // The cloud in front of it.
-    CompositeVisitorFor<G> cv{&p, &st.rng};
-    traverse(p.tree, ray, 0.0f, t_surface, cv);
-    st.radiance += st.beta * cv.radiance;
-    if (cv.absorbed) return;
-    st.beta *= cv.transmittance;
-    st.bounce = bounce + 1;
-    if (surface == 0) {
-      st.radiance += st.beta * s.sky;
-      return;
-    }
-    const Vec3 x = ray.o + ray.d * t_surface;
-    if (surface == 1) {
-      const Vec3 n(0.0f, ray.o.y > s.ground_y ? 1.0f : -1.0f, 0.0f);
-      st.after = n;
-      st.shadow_from = x + n * kRayEpsilon;
-      // Direct light through the cloud.
-      const Vec3 y = sample_light(s, st.rng);
-      const Vec3 wi = y - x;
-      const float d2 = dot(wi, wi);
-      const float cos_l = dot(n, wi) * (1.0f / sqrtf(d2));
-      if (cos_l > 0.0f) {
-        const float tr = shadow_transmittance_for<M, G>(p, st.shadow_from, y, ~0u, 0.0f, &st.rng);
-        st.radiance += st.beta * s.ground_albedo * s.light_intensity * (tr * cos_l / (kPi * d2));
-      }
-    }
-    after_surface(s, st, surface, x, bounce);
+    opacity_path_step<G, L>(p, st);
   }
 }
 
@@ -603,10 +677,10 @@ OC_HD OC_INLINE Vec3 render_aov(const RenderParams& p, const Ray& ray) {
 // One sample of pixel (i, j), sample number `sample` (0-based): RGB radiance, or the AOV in
 // all three channels.
 // The beauty sample of model M (p.aov is not read).
-template <CloudModel M, bool G>
+template <CloudModel M, bool G, LeafLight L = LeafLight::Runtime>
 OC_HD inline Vec3 beauty_sample_for(const RenderParams& p, int i, int j, uint32_t sample) {
   PathState st = path_begin(p, i, j, sample);
-  while (st.alive) path_step_for<M, G>(p, st);
+  while (st.alive) path_step_for<M, G, L>(p, st);
   return st.radiance;
 }
 

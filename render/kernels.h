@@ -16,7 +16,18 @@ namespace oc {
 // no register of the physical medium or of the AOVs; with_render_pass_kernel picks the frame's.
 // The beauty kinds come in pairs, a mesh's and a volume model's (its densities, a template
 // parameter of the integrator: render/integrator.h, leaf_extinction), each its own kernel.
-enum class PassKind { OpacityBeauty, PhysicalBeauty, Aov, OpacityBeautyGrid, PhysicalBeautyGrid };
+// The opacity model's come in two more pairs, by where the leaves' light comes from (the light
+// cache, or shadow rays: render/integrator.h, LeafLight), so that the cache's kernels carry none
+// of the nested shadow traversal.
+enum class PassKind {
+  OpacityBeauty,
+  PhysicalBeauty,
+  Aov,
+  OpacityBeautyGrid,
+  PhysicalBeautyGrid,
+  OpacityBeautyCached,
+  OpacityBeautyGridCached
+};
 
 template <PassKind K>
 struct RenderPassKernel {
@@ -31,14 +42,21 @@ struct RenderPassKernel {
     double pass[kFilmSlots] = {0.0, 0.0, 0.0, 0.0};
     for (uint32_t s = 0; s < samples; ++s) {
       const uint32_t n = params.sample_offset + first_sample + s;
+      constexpr CloudModel kOpacity = CloudModel::OpacityPerLeaf;
       if constexpr (K == PassKind::OpacityBeauty)
+        accumulate_sample(
+            pass, beauty_sample_for<kOpacity, false, LeafLight::ShadowRays>(params, i, j, n));
+      else if constexpr (K == PassKind::OpacityBeautyCached)
         accumulate_sample(pass,
-                          beauty_sample_for<CloudModel::OpacityPerLeaf, false>(params, i, j, n));
+                          beauty_sample_for<kOpacity, false, LeafLight::Cache>(params, i, j, n));
       else if constexpr (K == PassKind::PhysicalBeauty)
         accumulate_sample(pass, beauty_sample_for<CloudModel::Physical, false>(params, i, j, n));
       else if constexpr (K == PassKind::OpacityBeautyGrid)
+        accumulate_sample(
+            pass, beauty_sample_for<kOpacity, true, LeafLight::ShadowRays>(params, i, j, n));
+      else if constexpr (K == PassKind::OpacityBeautyGridCached)
         accumulate_sample(pass,
-                          beauty_sample_for<CloudModel::OpacityPerLeaf, true>(params, i, j, n));
+                          beauty_sample_for<kOpacity, true, LeafLight::Cache>(params, i, j, n));
       else if constexpr (K == PassKind::PhysicalBeautyGrid)
         accumulate_sample(pass, beauty_sample_for<CloudModel::Physical, true>(params, i, j, n));
       else
@@ -60,8 +78,12 @@ void with_render_pass_kernel(const RenderParams& p, const FilmView& film, uint32
     launch(RenderPassKernel<PassKind::PhysicalBeautyGrid>{p, film, first, samples});
   else if (p.scene.model == CloudModel::Physical)
     launch(RenderPassKernel<PassKind::PhysicalBeauty>{p, film, first, samples});
+  else if (p.density && p.light_cache)
+    launch(RenderPassKernel<PassKind::OpacityBeautyGridCached>{p, film, first, samples});
   else if (p.density)
     launch(RenderPassKernel<PassKind::OpacityBeautyGrid>{p, film, first, samples});
+  else if (p.light_cache)
+    launch(RenderPassKernel<PassKind::OpacityBeautyCached>{p, film, first, samples});
   else
     launch(RenderPassKernel<PassKind::OpacityBeauty>{p, film, first, samples});
 }

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "octree/cuda/cuda_exec.cuh"
@@ -41,17 +42,42 @@ PassDesign pass_design() {
   return PassDesign::Auto;
 }
 
+// The register cap the environment variable `name` gives, if it is one of `caps` (the caps a
+// build carries for those kernels), else `fallback`.
+template <size_t N>
+int env_register_cap(const char* name, const int (&caps)[N], int fallback) {
+  if (const char* e = std::getenv(name)) {
+    const int r = std::atoi(e);
+    for (int c : caps)
+      if (r == c) return r;
+  }
+  return fallback;
+}
+
 // The regenerating kernels' register cap, OC_CUDA_REGEN_REGS (one of kRegenRegCaps), else 128:
 // the bundled cloud at 1920x1080 on an H100, 156.1 M samples/s at 128 against 150.3 at 96,
 // 145.1 at 80 and 140.9 at 64 (the megakernel at its 64: 139.5; BENCHMARKS.md, session 16).
 int regen_regs() {
-  if (const char* e = std::getenv("OC_CUDA_REGEN_REGS")) {
-    const int r = std::atoi(e);
-    for (int c : kRegenRegCaps)
-      if (r == c) return r;
-  }
-  return 128;
+  return env_register_cap("OC_CUDA_REGEN_REGS", kRegenRegCaps, 128);
 }
+
+// The register caps a build carries for the opacity model's megakernel (its four beauty kernels;
+// the other kernels keep the build's -maxrregcount, OC_CUDA_MAXRREG): OC_CUDA_PASS_REGS picks
+// one, else 64.
+constexpr int kPassRegCaps[] = {64, 96, 128};
+int pass_regs() {
+  return env_register_cap("OC_CUDA_PASS_REGS", kPassRegCaps, 64);
+}
+template <class K>
+struct IsOpacityPass : std::false_type {};
+template <>
+struct IsOpacityPass<RenderPassKernel<PassKind::OpacityBeauty>> : std::true_type {};
+template <>
+struct IsOpacityPass<RenderPassKernel<PassKind::OpacityBeautyGrid>> : std::true_type {};
+template <>
+struct IsOpacityPass<RenderPassKernel<PassKind::OpacityBeautyCached>> : std::true_type {};
+template <>
+struct IsOpacityPass<RenderPassKernel<PassKind::OpacityBeautyGridCached>> : std::true_type {};
 
 // OC_CUDA_PIXELS=rows: the render kernels take pixels in rows (the order before 8 x 4 tiles).
 bool row_pixel_order() {
@@ -114,12 +140,27 @@ class CudaDevice : public CudaExec {
 
   // Pixels in 8 x 4 tiles a warp (render/pixel_tiles.h); OC_CUDA_PIXELS=rows keeps row order
   // (for comparison: BENCHMARKS.md).
+  // The opacity model's beauty kernels run under the pass register cap (pass_regs).
   template <class K>
   void for_each_pixel(uint32_t w, uint32_t h, const K& k, const char* what) {
+    if constexpr (IsOpacityPass<K>::value) {
+      if (pass_regs_ == 96) return pixels_capped<96>(w, h, k, what);
+      if (pass_regs_ == 128) return pixels_capped<128>(w, h, k, what);
+    }
     if (rows_)
       for_each(w * h, k, what);
     else
       for_each(uint32_t(tiled_launch_size(w, h)), TiledPixels<K>{k, w, h}, what);
+  }
+
+  // for_each_pixel under the register cap Regs.
+  template <int Regs, class K>
+  void pixels_capped(uint32_t w, uint32_t h, const K& k, const char* what) {
+    if (rows_)
+      cuda_parallel_for_capped<Regs>(w * h, k, block_, stream_, what);
+    else
+      cuda_parallel_for_capped<Regs>(uint32_t(tiled_launch_size(w, h)), TiledPixels<K>{k, w, h},
+                                     block_, stream_, what);
   }
 
   // The device's free and total memory (cudaMemGetInfo), bytes.
@@ -177,6 +218,7 @@ class CudaDevice : public CudaExec {
  private:
   PassDesign design_;
   int regen_regs_ = regen_regs();
+  int pass_regs_ = pass_regs();
   RegeneratingPaths regen_;
   bool rows_ = row_pixel_order();
   std::string name_;

@@ -602,5 +602,38 @@ TEST(GpuRender, RegeneratingPathsEqualTheMegakernel) {
   unsetenv("OC_CUDA_DESIGN");
 }
 
+// Issue 19: the opacity model's megakernel gives the CPU's film to the bit at every register cap
+// the build carries for it (OC_CUDA_PASS_REGS), in both of its leaf-light kernels (the light
+// cache's and the shadow rays', render/kernels.h) and for a mesh and a volume model's densities;
+// the ground's shadow ray is deferred to the next step on the GPU and traced at once on the CPU.
+TEST(GpuRender, OpacityKernelsEqualTheCpuAtEveryRegisterCap) {
+  REQUIRE_GPU();
+  BuildOptions grid;
+  const Mesh ball = volume_ball();
+  grid.resolution_from_grid = true;
+  grid.resolution = grid_frame(ball, 0.0, false).voxel_world;
+  const Octree volume = build_octree(ball, grid);
+  for (LightEstimator est : {LightEstimator::LightCache, LightEstimator::ShadowRays}) {
+    const RenderJob job = small_job(Aov::Beauty, est, true);
+    const Octree mesh = build_octree(load_mesh(job.model), job.build);
+    for (const Octree* tree : {&mesh, &volume}) {
+      for (const char* regs : {"64", "96", "128"}) {
+        setenv("OC_CUDA_PASS_REGS", regs, 1);
+        std::vector<float> cpu, gpu;
+        render_tree_both(*tree, job, 8, cpu, gpu);
+        const std::string what =
+            std::string(est == LightEstimator::LightCache ? "cache" : "shadow") +
+            (tree == &mesh ? ", mesh, " : ", volume, ") + regs + " registers";
+        ASSERT_EQ(gpu.size(), cpu.size()) << what;
+        size_t differ = 0;
+        for (size_t i = 0; i < cpu.size(); ++i) differ += gpu[i] != cpu[i];
+        EXPECT_EQ(differ, 0u) << what << ": " << differ << " of " << cpu.size() << " values differ";
+        EXPECT_GT(*std::max_element(gpu.begin(), gpu.end()), 0.0f) << what;
+      }
+    }
+  }
+  unsetenv("OC_CUDA_PASS_REGS");
+}
+
 }  // namespace
 }  // namespace oc
