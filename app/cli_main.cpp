@@ -31,8 +31,8 @@ int run_cli(int argc, char** argv, ViewerMain viewer) {
       "                            for the physical medium, megakernel for the opacity model\n"
       "  OC_CUDA_REGEN_REGS=N      register cap of the regenerating kernels (64, 80, 96 or 128,\n"
       "                            the default)\n"
-      "  OC_CUDA_PASS_REGS=N       register cap of the opacity model's megakernel (64, the\n"
-      "                            default, 96 or 128)\n"
+      "  OC_CUDA_PASS_REGS=N       register cap of the opacity model's megakernel (96 or 128;\n"
+      "                            64, the default, is the build's OC_CUDA_MAXRREG)\n"
       "  OCTOCLOUD_ASSETS=DIR      where the bundled models and scenes are\n"
       "  XDG_STATE_HOME=DIR        where the viewer keeps its recent models");
   // clang-format on

@@ -188,7 +188,7 @@ OC_HD inline float shadow_transmittance(const RenderParams& p, const Vec3& x, co
 // Where the opacity model's leaves get their light from: read at run time (RenderParams::
 // light_cache, null: a shadow ray a leaf), or fixed at compile time, so that the light cache's
 // kernels carry none of the registers of the shadow ray nested in each leaf's visit
-// (render/kernels.h picks the kernel by Scene::estimator).
+// (render/kernels.h picks the kernel by whether the cache is there, RenderParams::light_cache).
 enum class LeafLight { Runtime, Cache, ShadowRays };
 
 // Front-to-back compositing of voxels lit by the point light (equations 7 and 8), or, with

@@ -61,9 +61,10 @@ int regen_regs() {
   return env_register_cap("OC_CUDA_REGEN_REGS", kRegenRegCaps, 128);
 }
 
-// The register caps a build carries for the opacity model's megakernel (its four beauty kernels;
-// the other kernels keep the build's -maxrregcount, OC_CUDA_MAXRREG): OC_CUDA_PASS_REGS picks
-// one, else 64.
+// The register caps for the opacity model's megakernel (its four beauty kernels),
+// OC_CUDA_PASS_REGS: 96 and 128 are launches under __maxnreg__; 64, the default, is the plain
+// launch under the build's -maxrregcount (OC_CUDA_MAXRREG, 64 unless set) that every other kernel
+// has. Figure 8 on an H200: 64 the fastest for both estimators (BENCHMARKS.md, session 17).
 constexpr int kPassRegCaps[] = {64, 96, 128};
 int pass_regs() {
   return env_register_cap("OC_CUDA_PASS_REGS", kPassRegCaps, 64);

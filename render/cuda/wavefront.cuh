@@ -1,6 +1,7 @@
 // The report's design, for comparison with the megakernel: paths live in device memory between
-// bounce kernels, and after each bounce the live ones are compacted into the next queue (stream
-// compaction with an atomic counter). Same per-bounce code as the megakernel (path_step).
+// step kernels (one traversal a step: a path's ray or its pending shadow ray), and after each
+// step the live ones are compacted into the next queue (stream compaction with an atomic
+// counter). Same per-step code as the megakernel (path_step).
 #pragma once
 
 #include <cuda_runtime.h>

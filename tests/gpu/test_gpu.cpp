@@ -602,10 +602,13 @@ TEST(GpuRender, RegeneratingPathsEqualTheMegakernel) {
   unsetenv("OC_CUDA_DESIGN");
 }
 
-// Issue 19: the opacity model's megakernel gives the CPU's film to the bit at every register cap
-// the build carries for it (OC_CUDA_PASS_REGS), in both of its leaf-light kernels (the light
-// cache's and the shadow rays', render/kernels.h) and for a mesh and a volume model's densities;
-// the ground's shadow ray is deferred to the next step on the GPU and traced at once on the CPU.
+// Issue 19: the opacity model's megakernel at every register cap the build carries for it
+// (OC_CUDA_PASS_REGS; "64" is the build's -maxrregcount), in both of its leaf-light kernels (the
+// light cache's and the shadow rays', render/kernels.h), for a mesh and a volume model's
+// densities; the ground's shadow ray is deferred to the next step on the GPU and traced at once
+// on the CPU. Every cap gives the same film to the bit; a mesh's is the CPU's to the bit, a
+// volume's within rounding (its (1 - alpha)^density is exp2f and log2f, which CUDA and the host
+// library round differently: BackendImage.VolumeModelAgreesWithCpu).
 TEST(GpuRender, OpacityKernelsEqualTheCpuAtEveryRegisterCap) {
   REQUIRE_GPU();
   BuildOptions grid;
@@ -613,26 +616,40 @@ TEST(GpuRender, OpacityKernelsEqualTheCpuAtEveryRegisterCap) {
   grid.resolution_from_grid = true;
   grid.resolution = grid_frame(ball, 0.0, false).voxel_world;
   const Octree volume = build_octree(ball, grid);
+  setenv("OC_CUDA_DESIGN", "megakernel", 1);
   for (LightEstimator est : {LightEstimator::LightCache, LightEstimator::ShadowRays}) {
     const RenderJob job = small_job(Aov::Beauty, est, true);
     const Octree mesh = build_octree(load_mesh(job.model), job.build);
     for (const Octree* tree : {&mesh, &volume}) {
+      std::vector<float> first;  // the GPU's film at the first cap
       for (const char* regs : {"64", "96", "128"}) {
         setenv("OC_CUDA_PASS_REGS", regs, 1);
         std::vector<float> cpu, gpu;
-        render_tree_both(*tree, job, 8, cpu, gpu);
+        EXPECT_EQ(render_tree_both(*tree, job, 8, cpu, gpu), 0.0);
         const std::string what =
             std::string(est == LightEstimator::LightCache ? "cache" : "shadow") +
             (tree == &mesh ? ", mesh, " : ", volume, ") + regs + " registers";
-        ASSERT_EQ(gpu.size(), cpu.size()) << what;
-        size_t differ = 0;
-        for (size_t i = 0; i < cpu.size(); ++i) differ += gpu[i] != cpu[i];
-        EXPECT_EQ(differ, 0u) << what << ": " << differ << " of " << cpu.size() << " values differ";
+        EXPECT_EQ(gpu.size(), cpu.size()) << what;
+        if (gpu.size() != cpu.size()) continue;
         EXPECT_GT(*std::max_element(gpu.begin(), gpu.end()), 0.0f) << what;
+        if (first.empty()) first = gpu;
+        size_t differ = 0, differ_cap = 0;
+        for (size_t i = 0; i < cpu.size(); ++i) {
+          differ += gpu[i] != cpu[i];
+          differ_cap += gpu[i] != first[i];
+        }
+        EXPECT_EQ(differ_cap, 0u) << what << ": " << differ_cap << " of " << cpu.size()
+                                  << " values differ from the first cap's";
+        if (tree == &mesh)
+          EXPECT_EQ(differ, 0u) << what << ": " << differ << " of " << cpu.size()
+                                << " values differ from the CPU's";
+        else
+          EXPECT_LT(relative_mse(gpu, cpu), 1e-10) << what;
       }
     }
   }
   unsetenv("OC_CUDA_PASS_REGS");
+  unsetenv("OC_CUDA_DESIGN");
 }
 
 }  // namespace
