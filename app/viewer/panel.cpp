@@ -433,7 +433,11 @@ void draw_status_bar(const ViewSettings& s, const PanelInfo& info, const PanelFr
       ImGui::TextColored(kGrey, "|");
       ImGui::SameLine();
     }
-    ImGui::TextUnformatted(status_line(info, s).c_str());
+    // As much of the line as the bar holds (the least needed parts left out in a narrow window).
+    const std::string line =
+        fit_status_line(status_parts(info, s), ImGui::GetContentRegionAvail().x,
+                        [](const std::string& t) { return ImGui::CalcTextSize(t.c_str()).x; });
+    ImGui::TextUnformatted(line.c_str());
   }
   ImGui::End();
   ImGui::PopStyleVar();

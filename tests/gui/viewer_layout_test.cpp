@@ -465,5 +465,52 @@ TEST(StatusLine, SamplesTimesAndWhatIsBuilt) {
       << status_line(info, s);
 }
 
+// A narrow window leaves out the least needed parts first: frame and pass time, the sample rate,
+// the time to the target and the background work, then the build, the preview label and the
+// error estimate; the spp count stays (and is cut at the edge if even it does not fit).
+TEST(StatusLine, NarrowBarLeavesOutTheLeastNeededPartsFirst) {
+  ViewSettings s;
+  s.target_spp = 64;
+  PanelInfo info;
+  info.spp_done = 12;
+  info.ms_per_frame = 31.2;
+  info.pass_ms = 28.0;
+  info.samples_per_second = 1.25e6;
+  info.image_width = info.render_width = 640;
+  info.image_height = info.render_height = 480;
+  info.relmse_estimate = 2.345e-3;
+  info.building = true;
+  info.build_stage = "building octree";
+  info.build_progress = 0.4f;
+  info.background_status = "light cache 30%";
+  const auto parts = status_parts(info, s);
+  const auto chars = [](const std::string& t) { return float(t.size()); };  // 1 unit a character
+  const std::string full = status_line(info, s);
+  EXPECT_EQ(fit_status_line(parts, float(full.size()), chars), full);
+  EXPECT_EQ(full,
+            "12 / 64 spp | frame 31 ms, pass 28 ms | 1.25 M samples/s | about 13 s to 64 spp | "
+            "est. relMSE 2.3e-03 | building octree 40% | light cache 30%");
+  EXPECT_EQ(fit_status_line(parts, float(full.size()) - 1.0f, chars),
+            "12 / 64 spp | 1.25 M samples/s | about 13 s to 64 spp | est. relMSE 2.3e-03 | "
+            "building octree 40% | light cache 30%");
+  EXPECT_EQ(fit_status_line(parts, 90.0f, chars),
+            "12 / 64 spp | about 13 s to 64 spp | est. relMSE 2.3e-03 | building octree 40%");
+  EXPECT_EQ(fit_status_line(parts, 70.0f, chars),
+            "12 / 64 spp | est. relMSE 2.3e-03 | building octree 40%");
+  EXPECT_EQ(fit_status_line(parts, 40.0f, chars), "12 / 64 spp | est. relMSE 2.3e-03");
+  EXPECT_EQ(fit_status_line(parts, 5.0f, chars), "12 / 64 spp");
+  // Every fitted line is made of whole parts of the full one, in its order.
+  for (float w = 0.0f; w < float(full.size()) + 2.0f; w += 1.0f) {
+    const std::string line = fit_status_line(parts, w, chars);
+    EXPECT_TRUE(line.size() <= size_t(w) || line == "12 / 64 spp") << w << ": " << line;
+    size_t at = 0;
+    for (const auto& p : parts) {
+      const size_t f = line.find(p.text, at);
+      if (f != std::string::npos) at = f + p.text.size();
+    }
+    EXPECT_EQ(at, line.size()) << line;
+  }
+}
+
 }  // namespace
 }  // namespace oc
